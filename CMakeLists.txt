@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.22)
+project(geoflight VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GEOFLIGHT_BUILD_TESTS "Build the unit tests" ON)
+option(GEOFLIGHT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(GEOFLIGHT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+
+# Warnings and sanitizers are properties of this build, not of the exported targets.
+add_library(geoflight_build_flags INTERFACE)
+target_compile_options(geoflight_build_flags INTERFACE -Wall -Wextra -Wpedantic)
+if(GEOFLIGHT_SANITIZE)
+  target_compile_options(geoflight_build_flags INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(geoflight_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# ---- geoflight::core: header-only, Eigen only -------------------------------------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_library(geoflight_core INTERFACE)
+add_library(geoflight::core ALIAS geoflight_core)
+set_target_properties(geoflight_core PROPERTIES EXPORT_NAME core)
+target_include_directories(geoflight_core INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(geoflight_core INTERFACE Eigen3::Eigen)
+target_compile_features(geoflight_core INTERFACE cxx_std_17)
+
+# ---- geoflight::world: geometry, sensors, map, scenarios, runner -------------------------
+find_package(fcl 0.7 REQUIRED)
+find_package(ccd REQUIRED)
+find_package(octomap REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+
+file(GLOB_RECURSE GEOFLIGHT_WORLD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(geoflight_world ${GEOFLIGHT_WORLD_SOURCES})
+add_library(geoflight::world ALIAS geoflight_world)
+set_target_properties(geoflight_world PROPERTIES EXPORT_NAME world POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(geoflight_world
+  PUBLIC geoflight_core
+  PRIVATE fcl octomap octomath yaml-cpp embree tinyobjloader::tinyobjloader
+          $<BUILD_INTERFACE:geoflight_build_flags>)
+target_include_directories(geoflight_world PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+# The installed tree knows where its data files are; the build tree uses the source's data/.
+target_compile_definitions(geoflight_world PRIVATE
+  GEOFLIGHT_SOURCE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GEOFLIGHT_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/geoflight")
+
+# ---- apps ---------------------------------------------------------------------------------
+find_package(CLI11 REQUIRED)
+add_executable(uav_sim apps/uav_sim/main.cpp)
+target_link_libraries(uav_sim PRIVATE geoflight::world CLI11::CLI11 geoflight_build_flags)
+
+# ---- tests and benchmarks -----------------------------------------------------------------
+if(GEOFLIGHT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# ---- install and export -------------------------------------------------------------------
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/geoflight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS geoflight_core geoflight_world EXPORT geoflightTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS uav_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/geoflight)
+install(EXPORT geoflightTargets NAMESPACE geoflight:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/geoflight)
+configure_package_config_file(cmake/geoflightConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/geoflightConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/geoflight)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/geoflightConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/geoflightConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/geoflightConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/geoflight)

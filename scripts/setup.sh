@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian packages geoflight builds against, when any is missing, and configures
+# and builds the tree. Sourced by demo.sh and test.sh; safe to run again.
+set -euo pipefail
+
+GEOFLIGHT_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+GEOFLIGHT_PACKAGES=(
+  cmake g++ make clang libclang-rt-14-dev
+  libeigen3-dev libfcl-dev libccd-dev liboctomap-dev libyaml-cpp-dev libembree-dev
+  libtinyobjloader-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
+  python3 python3-matplotlib python3-numpy
+)
+
+geoflight_install_packages() {
+  local missing=()
+  for p in "${GEOFLIGHT_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "geoflight: installing ${missing[*]}" >&2
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+  fi
+}
+
+# geoflight_build BUILD_DIR [extra cmake args...]
+geoflight_build() {
+  local dir="$1"; shift
+  cmake -S "$GEOFLIGHT_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" "$@" >&2
+  cmake --build "$dir" -j "${JOBS:-2}" >&2
+}
