@@ -1,0 +1,267 @@
+#pragma once
+// Artificial potential field force laws (paper, section IV): the attractive force with the
+// switch of eq. (18), the per-obstacle repulsive force of eqs. (19)-(21) and the total force
+// of eq. (22). Pure functions, header-only, allocation-free; geometry lives elsewhere: an
+// obstacle is seen only through its distance eta_i and its nearest point q_obs.
+
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "geoflight/math/constants.hpp"
+
+namespace geoflight::planning {
+
+/// Attractive gain k_a (eqs. 14-18) and the error norm at which f_a hands over to f_b.
+struct AttractiveParams {
+  double k_a = 0.8;
+  double switch_distance_m = 1.0;  ///< |e| where eq. (18) switches; the paper uses 1 m
+
+  void validate() const {
+    if (!(k_a > 0.0) || !std::isfinite(k_a)) throw std::invalid_argument("AttractiveParams: k_a must be finite and > 0");
+    if (!(switch_distance_m > 0.0) || !std::isfinite(switch_distance_m))
+      throw std::invalid_argument("AttractiveParams: switch_distance_m must be finite and > 0");
+  }
+};
+
+/// Per-obstacle repulsion: k_r_i, range of influence eta_0_i and exponent gamma (eq. 19).
+struct RepulsiveParams {
+  double k_r = 0.8;
+  double eta0_m = 2.5;
+  int gamma = 3;  ///< the paper allows 2 or 3; the authors flew 3
+
+  void validate() const {
+    if (!(k_r > 0.0) || !std::isfinite(k_r)) throw std::invalid_argument("RepulsiveParams: k_r must be finite and > 0");
+    if (!(eta0_m > 0.0) || !std::isfinite(eta0_m))
+      throw std::invalid_argument("RepulsiveParams: eta0_m must be finite and > 0");
+    if (gamma != 2 && gamma != 3) throw std::invalid_argument("RepulsiveParams: gamma must be 2 or 3");
+  }
+};
+
+/// Smallest eta used in eq. (20). The law grows like 1/eta^(gamma+1) and is infinite on
+/// contact; below eta_min_m the magnitude is held at its value at eta_min_m so that the force
+/// (a velocity command) stays finite when the vehicle touches or enters an obstacle.
+inline constexpr double kDefaultEtaMin_m = 0.05;
+
+/// What the planner needs to know about one obstacle in range (filled by a geometry source).
+struct ObstacleInfluence {
+  double eta_m = 0.0;             ///< eta_i: clearance from the vehicle to the obstacle, m
+  Eigen::Vector3d nearest_m{0.0, 0.0, 0.0};  ///< q_obs: nearest point on the obstacle, world frame
+  bool inside = false;            ///< the vehicle's centre is inside the obstacle
+  RepulsiveParams params{};
+};
+
+// ---- attractive (eqs. 14-18) -------------------------------------------------------------
+
+/// U_a = 1/2 k_a |e|^2, eq. (14), with e = q_g - q.
+inline double attractive_potential_quadratic(const Eigen::Vector3d& q, const Eigen::Vector3d& q_goal,
+                                             double k_a) noexcept {
+  return 0.5 * k_a * (q_goal - q).squaredNorm();
+}
+
+/// U_b = k_a |e|, eq. (16).
+inline double attractive_potential_conic(const Eigen::Vector3d& q, const Eigen::Vector3d& q_goal,
+                                         double k_a) noexcept {
+  return k_a * (q_goal - q).norm();
+}
+
+/// The potential whose negative gradient is eq. (18): eq. (14) inside the switch distance d,
+/// d * eq. (16) minus a constant outside, chosen so that U is continuous (and C^1) at |e| = d.
+/// With the paper's d = 1 it is k_a (|e| - 1/2) outside.
+inline double attractive_potential(const Eigen::Vector3d& q, const Eigen::Vector3d& q_goal,
+                                   const AttractiveParams& p) noexcept {
+  const double n = (q_goal - q).norm();
+  const double d = p.switch_distance_m;
+  return n < d ? 0.5 * p.k_a * n * n : p.k_a * d * (n - 0.5 * d);
+}
+
+/// Eq. (18): f_a = k_a e for |e| < d (eq. 15), f_b = k_a d e/|e| for |e| >= d (eq. 17). The
+/// factor d makes the switch continuous for any d; for the paper's d = 1 it is exactly eq. (17).
+inline Eigen::Vector3d attractive_force(const Eigen::Vector3d& q, const Eigen::Vector3d& q_goal,
+                                        const AttractiveParams& p) noexcept {
+  const Eigen::Vector3d e = q_goal - q;
+  const double n = e.norm();
+  if (n < p.switch_distance_m) return p.k_a * e;
+  return (p.k_a * p.switch_distance_m / n) * e;
+}
+
+// ---- repulsive (eqs. 19-21) --------------------------------------------------------------
+
+/// (1/eta - 1/eta_0)^k for the two exponents that occur (k = gamma or gamma - 1, both in 1..3).
+inline double apf_ipow(double x, int k) noexcept {
+  double r = 1.0;
+  for (int i = 0; i < k; ++i) r *= x;
+  return r;
+}
+
+/// U_r_i, eq. (19); zero beyond eta_0_i. Not clamped: this is the paper's potential.
+inline double repulsive_potential(double eta_m, const RepulsiveParams& p) noexcept {
+  if (eta_m > p.eta0_m) return 0.0;
+  if (eta_m <= 0.0) return std::numeric_limits<double>::infinity();
+  return p.k_r / p.gamma * apf_ipow(1.0 / eta_m - 1.0 / p.eta0_m, p.gamma);
+}
+
+/// |f_r_i| = -dU_r_i/deta = k_r / eta^2 (1/eta - 1/eta_0)^(gamma-1), eq. (20), with eta
+/// clamped from below at eta_min_m (see kDefaultEtaMin_m); zero beyond eta_0_i.
+inline double repulsive_magnitude(double eta_m, const RepulsiveParams& p,
+                                  double eta_min_m = kDefaultEtaMin_m) noexcept {
+  if (eta_m > p.eta0_m) return 0.0;
+  const double eta = eta_m < eta_min_m ? eta_min_m : eta_m;
+  const double s = 1.0 / eta - 1.0 / p.eta0_m;
+  return s > 0.0 ? p.k_r / (eta * eta) * apf_ipow(s, p.gamma - 1) : 0.0;
+}
+
+/// f_r_i = -grad U_r_i, eq. (20), for a vehicle at q with clearance eta_m to the obstacle
+/// whose nearest point is q_obs.
+///
+/// Sign fix: the paper's eq. (21) writes grad eta = (q_obs - q)/eta, which points toward the
+/// obstacle, so eq. (20) as printed would pull the vehicle in. The distance grows away from
+/// the obstacle, so grad eta = (q - q_obs)/|q - q_obs| and f = -grad U pushes away. (For a
+/// point vehicle |q - q_obs| = eta and this is (q - q_obs)/eta.) When the centre is inside
+/// the obstacle the nearest surface point lies on the way out, so the direction flips.
+inline Eigen::Vector3d repulsive_force(const Eigen::Vector3d& q, const ObstacleInfluence& o,
+                                       double eta_min_m = kDefaultEtaMin_m) noexcept {
+  const double mag = repulsive_magnitude(o.eta_m, o.params, eta_min_m);
+  if (mag == 0.0) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d d = o.inside ? Eigen::Vector3d(o.nearest_m - q) : Eigen::Vector3d(q - o.nearest_m);
+  const double n = d.norm();
+  // On the surface itself the direction is undefined; no safe choice exists without the
+  // surface normal, so the obstacle contributes nothing rather than a wrong direction.
+  if (!(n > 1e-12)) return Eigen::Vector3d::Zero();
+  return (mag / n) * d;
+}
+
+// ---- total force (eq. 22) ----------------------------------------------------------------
+
+/// Gains shared by every planner: attraction, the default repulsion for obstacles that carry
+/// none, and the eta clamp of eq. (20).
+struct ApfParams {
+  AttractiveParams attractive{};
+  RepulsiveParams repulsive{};  ///< default k_r, eta_0, gamma
+  double eta_min_m = kDefaultEtaMin_m;
+
+  void validate() const {
+    attractive.validate();
+    repulsive.validate();
+    if (!(eta_min_m > 0.0) || !(eta_min_m < repulsive.eta0_m))
+      throw std::invalid_argument("ApfParams: eta_min_m must be in (0, repulsive.eta0_m)");
+  }
+};
+
+/// Sums eq. (20) over the obstacles a geometry source reports (the sum of eq. 22) without
+/// storing them, so any number of obstacles or surface points costs no memory.
+class RepulsionAccumulator {
+ public:
+  RepulsionAccumulator(const Eigen::Vector3d& q, double eta_min_m) noexcept : q_(q), eta_min_m_(eta_min_m) {}
+
+  void add(const ObstacleInfluence& o) noexcept {
+    const Eigen::Vector3d f = repulsive_force(q_, o, eta_min_m_);
+    force_ += f;
+    const double n = f.norm();
+    if (n > max_single_) max_single_ = n;
+    if (o.eta_m < min_eta_m_) min_eta_m_ = o.eta_m;
+    if (o.inside) inside_ = true;
+    ++count_;
+  }
+
+  const Eigen::Vector3d& query_point() const noexcept { return q_; }
+  const Eigen::Vector3d& force() const noexcept { return force_; }
+  double max_single_force() const noexcept { return max_single_; }  ///< largest |f_r_i|
+  double min_eta_m() const noexcept { return min_eta_m_; }           ///< +inf if none in range
+  bool inside() const noexcept { return inside_; }
+  int count() const noexcept { return count_; }
+
+ private:
+  Eigen::Vector3d q_;
+  double eta_min_m_;
+  Eigen::Vector3d force_ = Eigen::Vector3d::Zero();
+  double max_single_ = 0.0;
+  double min_eta_m_ = std::numeric_limits<double>::infinity();
+  bool inside_ = false;
+  int count_ = 0;
+};
+
+struct ApfForce {
+  Eigen::Vector3d attractive = Eigen::Vector3d::Zero();
+  Eigen::Vector3d repulsive = Eigen::Vector3d::Zero();  ///< sum over i of f_r_i
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();      ///< F_total, eq. (22)
+  double min_eta_m = std::numeric_limits<double>::infinity();
+  bool inside = false;
+  int obstacles_in_range = 0;
+};
+
+/// F_total = f_a + sum_i f_r_i, eq. (22). `source(q, acc)` must call acc.add(...) once per
+/// obstacle (or surface point) within its range of influence and must not throw.
+template <class Source>
+ApfForce total_force(const Eigen::Vector3d& q, const Eigen::Vector3d& q_goal, const ApfParams& p,
+                     Source&& source) noexcept {
+  RepulsionAccumulator acc(q, p.eta_min_m);
+  source(q, acc);
+  ApfForce out;
+  out.attractive = attractive_force(q, q_goal, p.attractive);
+  out.repulsive = acc.force();
+  out.total = out.attractive + out.repulsive;
+  out.min_eta_m = acc.min_eta_m();
+  out.inside = acc.inside();
+  out.obstacles_in_range = acc.count();
+  return out;
+}
+
+// ---- second repulsion mode: the paper's discretised surface points ----------------------
+
+/// The authors' obstacle model (section VI-A; 9 angles x 50 heights in MATLAB): obstacles
+/// sampled into surface points, each point within eta_0 treated as an obstacle of its own in
+/// eq. (22). Kept for comparison with the one-nearest-point-per-obstacle mode: the sum over
+/// many points is stronger and smoother, and scales with the sampling density.
+class SurfacePointSource {
+ public:
+  SurfacePointSource(std::vector<Eigen::Vector3d> points, const RepulsiveParams& params,
+                     double vehicle_radius_m = 0.0)
+      : points_(std::move(points)), params_(params), radius_m_(vehicle_radius_m) {
+    params_.validate();
+    if (!(radius_m_ >= 0.0)) throw std::invalid_argument("SurfacePointSource: vehicle_radius_m must be >= 0");
+  }
+
+  void operator()(const Eigen::Vector3d& q, RepulsionAccumulator& acc) const noexcept {
+    const double reach = params_.eta0_m + radius_m_;
+    for (const Eigen::Vector3d& p : points_) {
+      const double d2 = (q - p).squaredNorm();
+      if (d2 > reach * reach) continue;
+      ObstacleInfluence o;
+      o.eta_m = std::sqrt(d2) - radius_m_;
+      o.nearest_m = p;
+      o.params = params_;
+      acc.add(o);
+    }
+  }
+
+  const std::vector<Eigen::Vector3d>& points() const noexcept { return points_; }
+
+ private:
+  std::vector<Eigen::Vector3d> points_;
+  RepulsiveParams params_;
+  double radius_m_;
+};
+
+/// Surface points of a vertical cylinder standing at (x, y) with its top at z = base_z - h
+/// (NED): n_angles around x n_heights from base to top, as the authors sampled theirs.
+inline std::vector<Eigen::Vector3d> discretise_cylinder_surface(double x_m, double y_m, double radius_m,
+                                                                double height_m, int n_angles, int n_heights,
+                                                                double base_z_m = 0.0) {
+  if (n_angles < 1 || n_heights < 2) throw std::invalid_argument("discretise_cylinder_surface: need n_angles >= 1, n_heights >= 2");
+  std::vector<Eigen::Vector3d> pts;
+  pts.reserve(static_cast<std::size_t>(n_angles) * static_cast<std::size_t>(n_heights));
+  for (int j = 0; j < n_heights; ++j) {
+    const double z = base_z_m - height_m * j / (n_heights - 1);
+    for (int i = 0; i < n_angles; ++i) {
+      const double a = math::kTwoPi * i / n_angles;
+      pts.emplace_back(x_m + radius_m * std::cos(a), y_m + radius_m * std::sin(a), z);
+    }
+  }
+  return pts;
+}
+
+}  // namespace geoflight::planning
