@@ -1,0 +1,283 @@
+#pragma once
+// The SO(3) geometric controller of the paper, eqs. (8)-(13) (Lee, Leok, McClamroch 2010),
+// in NED: the outer loop turns position/velocity errors into the thrust vector F_d (and so
+// u_T and z_b,d), builds R_d from z_b,d and the desired heading, and differentiates R_d
+// analytically for the feed-forward omega_d, omega_dot_d; the inner loop gives the torque.
+//
+// Paper symbols: F_d = -A where A = -K_p e_p - K_v e_v - m g e3 + m a_d (eqs. 11-12);
+// u_T = F_d . R e3 (eq. 11); z_b,d = F_d / |F_d| (eq. 12). The paper's eq. (8) writes the
+// first column of R_d as S(y_b,d) y_b,d, which is zero; the intended one is y_b,d x z_b,d.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "geoflight/control/controller_status.hpp"
+#include "geoflight/math/so3.hpp"
+#include "geoflight/math/unit_vector.hpp"
+#include "geoflight/model/quadrotor.hpp"
+#include "geoflight/model/wrench.hpp"
+#include "geoflight/sim/rigid_body_state.hpp"
+#include "geoflight/trajectory/reference.hpp"
+
+namespace geoflight::control {
+
+/// Diagonal gains; the vector entries are the x, y, z (or roll, pitch, yaw) axes.
+/// Defaults are the paper's Table I.
+struct GeometricGains {
+  Eigen::Vector3d K_p{6.0, 6.0, 6.0};        ///< N/m
+  Eigen::Vector3d K_v{4.7, 4.7, 4.7};        ///< N s/m
+  Eigen::Vector3d K_R{2.0, 2.3, 0.15};       ///< N m
+  Eigen::Vector3d K_omega{0.4, 0.52, 0.18};  ///< N m s
+};
+
+struct ControllerParams {
+  GeometricGains gains;
+  double outer_rate_hz = 1000.0;  ///< position loop (the paper's ROS: 100 Hz)
+  double inner_rate_hz = 1000.0;  ///< attitude loop
+  /// |e_p| is saturated here so that a far set-point asks for a bounded tilt (RotorS's Lee
+  /// controller flips the vehicle on 10 m steps without it).
+  double max_position_error_m = 3.0;
+  double max_velocity_error_mps = 5.0;
+  double max_tilt_rad = 1.0;  ///< largest angle between z_b,d and e3 (57 deg)
+  /// Thrust limits of the command, N. Filled from the vehicle by default (0 = from rotors).
+  double thrust_min_N = 0.0;
+  double thrust_max_N = 0.0;
+
+  void validate() const {
+    auto positive = [](const Eigen::Vector3d& k) { return k.allFinite() && (k.array() > 0.0).all(); };
+    if (!positive(gains.K_p) || !positive(gains.K_v) || !positive(gains.K_R) || !positive(gains.K_omega))
+      throw std::invalid_argument("controller: gains K_p, K_v, K_R, K_omega must be positive and finite");
+    if (!(outer_rate_hz > 0.0 && inner_rate_hz > 0.0 && std::isfinite(outer_rate_hz) && std::isfinite(inner_rate_hz)))
+      throw std::invalid_argument("controller: loop rates must be positive");
+    if (!(max_position_error_m > 0.0 && max_velocity_error_mps > 0.0))
+      throw std::invalid_argument("controller: error saturations must be positive");
+    if (!(max_tilt_rad > 0.0 && max_tilt_rad < 0.5 * math::kPi))
+      throw std::invalid_argument("controller: max_tilt_rad must be in (0, pi/2)");
+    if (!(thrust_min_N >= 0.0 && thrust_max_N >= 0.0))
+      throw std::invalid_argument("controller: thrust limits must be >= 0");
+  }
+};
+
+/// What one cycle computed, for logging and for the estimator.
+struct ControllerOutput {
+  model::Wrench wrench;                              ///< the command: u_T, tau (body)
+  Eigen::Vector3d e_p = Eigen::Vector3d::Zero();     ///< eq. (9), m (before saturation)
+  Eigen::Vector3d e_v = Eigen::Vector3d::Zero();     ///< eq. (9), m/s
+  Eigen::Vector3d e_R = Eigen::Vector3d::Zero();     ///< eq. (10)
+  Eigen::Vector3d e_omega = Eigen::Vector3d::Zero(); ///< eq. (10), rad/s
+  Eigen::Vector3d F_d = Eigen::Vector3d::Zero();     ///< desired thrust vector -A, world, N
+  Eigen::Matrix3d R_d = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d omega_d = Eigen::Vector3d::Zero();     ///< in the R_d frame, rad/s
+  Eigen::Vector3d omega_dot_d = Eigen::Vector3d::Zero(); ///< in the R_d frame, rad/s^2
+  std::uint32_t status = kStatusOk;
+};
+
+class GeometricController {
+ public:
+  /// `nominal` is what the controller believes about the vehicle (mass, inertia, gravity).
+  GeometricController(const model::QuadrotorParams& nominal, const ControllerParams& params)
+      : params_(params) {
+    nominal.validate();
+    params_.validate();
+    m_ = nominal.mass_kg;
+    g_ = nominal.gravity_mps2;
+    I_ = nominal.inertia_kgm2;
+    double t_max = 0.0, t_min = 0.0;
+    for (const auto& r : nominal.rotors) {
+      t_max += r.c_T * r.speed_max_radps * r.speed_max_radps;
+      t_min += r.c_T * r.speed_min_radps * r.speed_min_radps;
+    }
+    if (params_.thrust_max_N == 0.0) params_.thrust_max_N = t_max;
+    if (params_.thrust_min_N == 0.0) params_.thrust_min_N = t_min;
+    if (!(params_.thrust_max_N > params_.thrust_min_N))
+      throw std::invalid_argument("controller: thrust_max_N must exceed thrust_min_N");
+    last_.wrench.u_T_N = std::clamp(m_ * g_, params_.thrust_min_N, params_.thrust_max_N);
+  }
+
+  /// Disturbance compensation (beyond the paper): the estimated external force (world) is
+  /// subtracted from the thrust vector and the estimated torque (body) from tau.
+  void set_compensation(const Eigen::Vector3d& f_e_hat_N, const Eigen::Vector3d& tau_e_hat_Nm) noexcept {
+    if (f_e_hat_N.allFinite() && tau_e_hat_Nm.allFinite()) {
+      f_e_hat_ = f_e_hat_N;
+      tau_e_hat_ = tau_e_hat_Nm;
+    }
+  }
+  /// Mass adaptation: the mass used by eqs. (11)-(12) from now on.
+  void set_mass(double mass_kg) noexcept {
+    if (std::isfinite(mass_kg) && mass_kg > 0.0) m_ = mass_kg;
+  }
+  double mass_kg() const noexcept { return m_; }
+
+  /// Outer loop (eqs. 9, 11, 12, 8): thrust vector, R_d and its feed-forward rates.
+  void update_outer(const sim::RigidBodyState& x, const trajectory::FlatReference& ref_in) noexcept {
+    outer_status_ = kStatusOk;
+    if (!state_finite(x)) {
+      outer_status_ |= kStatusNonfiniteState;
+      return;  // keep the last F_d and R_d
+    }
+    const trajectory::FlatReference& ref = checked_reference(x, ref_in);
+    const Eigen::Vector3d e3 = Eigen::Vector3d::UnitZ();
+
+    Eigen::Vector3d e_p = x.p - ref.p;
+    Eigen::Vector3d e_v = x.v - ref.v;
+    last_.e_p = e_p;
+    last_.e_v = e_v;
+    Eigen::Vector3d de_p = e_v;
+    if (e_p.norm() > params_.max_position_error_m) {
+      const Eigen::Vector3d n = e_p.normalized();
+      e_p = params_.max_position_error_m * n;
+      de_p = (e_v - n * n.dot(e_v)) * (params_.max_position_error_m / last_.e_p.norm());
+      outer_status_ |= kStatusPositionErrorSaturated;
+    }
+    if (e_v.norm() > params_.max_velocity_error_mps) {
+      e_v *= params_.max_velocity_error_mps / e_v.norm();
+      outer_status_ |= kStatusVelocityErrorSaturated;
+    }
+    const GeometricGains& k = params_.gains;
+    // F_d = -A (eq. 11-12), with the estimated external force compensated.
+    Eigen::Vector3d F = k.K_p.cwiseProduct(e_p) + k.K_v.cwiseProduct(e_v) + m_ * g_ * e3 - m_ * ref.a - f_e_hat_;
+    // Its derivatives for omega_d: the acceleration error comes from the model with the last
+    // thrust command; the second derivative keeps the reference snap and the K_p term.
+    const Eigen::Vector3d a_model = g_ * e3 - (last_.wrench.u_T_N / m_) * x.R.col(2) + f_e_hat_ / m_;
+    const Eigen::Vector3d dde_p = a_model - ref.a;
+    Eigen::Vector3d dF = k.K_p.cwiseProduct(de_p) + k.K_v.cwiseProduct(dde_p) - m_ * ref.j;
+    Eigen::Vector3d ddF = k.K_p.cwiseProduct(dde_p) - m_ * ref.s;
+
+    // Tilt guard: z_b,d within max_tilt of e3, and never pointing the thrust downward.
+    const double horiz = F.head<2>().norm();
+    const double min_vertical = horiz / std::tan(params_.max_tilt_rad);
+    if (F.z() < min_vertical) {
+      F.z() = std::max(min_vertical, 1e-3 * m_ * g_);
+      dF.setZero();
+      ddF.setZero();
+      outer_status_ |= kStatusTiltLimited;
+    }
+    last_.F_d = F;
+
+    // R_d from z_b,d and the heading x_c = [cos psi, sin psi, 0] (eq. 8), with derivatives.
+    const math::UnitVectorDerivatives b3 = math::normalize_with_derivatives(F, dF, ddF);
+    const double cy = std::cos(ref.yaw), sy = std::sin(ref.yaw);
+    Eigen::Vector3d xc(cy, sy, 0.0);
+    Eigen::Vector3d dxc = ref.yaw_rate * Eigen::Vector3d(-sy, cy, 0.0);
+    Eigen::Vector3d ddxc = ref.yaw_acc * Eigen::Vector3d(-sy, cy, 0.0) - ref.yaw_rate * ref.yaw_rate * xc;
+    Eigen::Vector3d C = b3.u.cross(xc);
+    if (C.norm() < 1e-6) {
+      // Heading parallel to z_b,d: keep the previous R_d's x axis (or the body's) instead.
+      outer_status_ |= kStatusHeadingSingular;
+      xc = last_.R_d.col(0);
+      if (b3.u.cross(xc).norm() < 1e-6) xc = x.R.col(0);
+      if (b3.u.cross(xc).norm() < 1e-6) xc = x.R.col(1);
+      dxc.setZero();
+      ddxc.setZero();
+      C = b3.u.cross(xc);
+    }
+    const Eigen::Vector3d dC = b3.du.cross(xc) + b3.u.cross(dxc);
+    const Eigen::Vector3d ddC = b3.ddu.cross(xc) + 2.0 * b3.du.cross(dxc) + b3.u.cross(ddxc);
+    const math::UnitVectorDerivatives b2 = math::normalize_with_derivatives(C, dC, ddC);
+    const Eigen::Vector3d b1 = b2.u.cross(b3.u);
+    const Eigen::Vector3d db1 = b2.du.cross(b3.u) + b2.u.cross(b3.du);
+    const Eigen::Vector3d ddb1 = b2.ddu.cross(b3.u) + 2.0 * b2.du.cross(b3.du) + b2.u.cross(b3.ddu);
+
+    Eigen::Matrix3d Rd, dRd, ddRd;
+    Rd << b1, b2.u, b3.u;
+    dRd << db1, b2.du, b3.du;
+    ddRd << ddb1, b2.ddu, b3.ddu;
+    // R_d' = R_d S(omega_d);  R_d'' = R_d (S(omega_d)^2 + S(omega_dot_d)).
+    const Eigen::Vector3d omega_d = math::vee(Rd.transpose() * dRd);
+    const Eigen::Matrix3d W = math::hat(omega_d);
+    const Eigen::Vector3d omega_dot_d = math::vee(Rd.transpose() * ddRd - W * W);
+    if (!(Rd.allFinite() && omega_d.allFinite() && omega_dot_d.allFinite())) {
+      outer_status_ |= kStatusNonfiniteReference;
+      return;
+    }
+    last_.R_d = Rd;
+    last_.omega_d = omega_d;
+    last_.omega_dot_d = omega_dot_d;
+  }
+
+  /// Inner loop (eqs. 10, 11, 13): u_T along the current attitude, and the torque.
+  const ControllerOutput& update_inner(const sim::RigidBodyState& x) noexcept {
+    std::uint32_t status = outer_status_;
+    if (!state_finite(x)) {
+      last_.status = status | kStatusNonfiniteState;
+      return last_;  // hold the last finite command
+    }
+    const Eigen::Matrix3d& R = x.R;
+    const Eigen::Matrix3d& Rd = last_.R_d;
+    const Eigen::Matrix3d RtRd = R.transpose() * Rd;
+    const Eigen::Vector3d e_R = 0.5 * math::vee(Rd.transpose() * R - RtRd);
+    const Eigen::Vector3d omega_d_body = RtRd * last_.omega_d;
+    const Eigen::Vector3d e_omega = x.omega - omega_d_body;
+    const GeometricGains& k = params_.gains;
+    const Eigen::Vector3d Iw = I_ * x.omega;
+    Eigen::Vector3d tau = -k.K_R.cwiseProduct(e_R) - k.K_omega.cwiseProduct(e_omega) + x.omega.cross(Iw) -
+                          I_ * (x.omega.cross(omega_d_body) - RtRd * last_.omega_dot_d) - tau_e_hat_;
+    double u_T = last_.F_d.dot(R.col(2));
+    if (!(u_T >= params_.thrust_min_N && u_T <= params_.thrust_max_N)) {
+      u_T = std::clamp(std::isfinite(u_T) ? u_T : params_.thrust_min_N, params_.thrust_min_N, params_.thrust_max_N);
+      status |= kStatusThrustClamped;
+    }
+    if (!tau.allFinite()) {
+      tau.setZero();
+      status |= kStatusNonfiniteState;
+    }
+    last_.e_R = e_R;
+    last_.e_omega = e_omega;
+    last_.wrench.u_T_N = u_T;
+    last_.wrench.tau_Nm = tau;
+    last_.status = status;
+    return last_;
+  }
+
+  /// Both loops in one call, for a controller run at a single rate.
+  const ControllerOutput& update(const sim::RigidBodyState& x, const trajectory::FlatReference& ref) noexcept {
+    update_outer(x, ref);
+    return update_inner(x);
+  }
+
+  const ControllerOutput& output() const noexcept { return last_; }
+  const ControllerParams& params() const noexcept { return params_; }
+
+ private:
+  static bool state_finite(const sim::RigidBodyState& x) noexcept {
+    return x.p.allFinite() && x.v.allFinite() && x.R.allFinite() && x.omega.allFinite();
+  }
+
+  static bool reference_finite(const trajectory::FlatReference& r) noexcept {
+    return r.p.allFinite() && r.v.allFinite() && r.a.allFinite() && r.j.allFinite() && r.s.allFinite() &&
+           std::isfinite(r.yaw) && std::isfinite(r.yaw_rate) && std::isfinite(r.yaw_acc);
+  }
+
+  /// The reference to use this cycle: the given one when finite, else the last finite one
+  /// (or, before any, a hold at the current position and heading).
+  const trajectory::FlatReference& checked_reference(const sim::RigidBodyState& x,
+                                                     const trajectory::FlatReference& ref) noexcept {
+    if (reference_finite(ref)) {
+      last_ref_ = ref;
+      have_ref_ = true;
+      return ref;
+    }
+    outer_status_ |= kStatusNonfiniteReference;
+    if (!have_ref_) {
+      last_ref_ = trajectory::FlatReference{};
+      last_ref_.p = x.p;
+      last_ref_.yaw = math::yaw_of(x.R);
+      have_ref_ = true;
+    }
+    return last_ref_;
+  }
+
+  ControllerParams params_;
+  double m_ = 1.0, g_ = 9.81;
+  Eigen::Matrix3d I_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d f_e_hat_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tau_e_hat_ = Eigen::Vector3d::Zero();
+  ControllerOutput last_;
+  trajectory::FlatReference last_ref_{};
+  bool have_ref_ = false;
+  std::uint32_t outer_status_ = kStatusOk;
+};
+
+}  // namespace geoflight::control

@@ -1,0 +1,171 @@
+#pragma once
+// The plant: rigid body of eq. (5) in NED with first-order motor lag, integrated by classical
+// fixed-step RK4. Every force and torque (rotor thrust and drag from the rotor speeds, which
+// are part of the state, and the external wrench) is re-evaluated at each of the four stages.
+//
+// R is integrated in the 9-dimensional embedding R' = R S(omega) and projected back onto SO(3)
+// after every step (Bjorck iteration, math::project_to_so3). The RK4 drift off SO(3) per step
+// is O(dt^5), so the projection does not change the order of the method.
+//
+// Ground: the plane z = 0 (NED, so z > 0 is below ground). Contact is inelastic with full
+// friction: a step that ends below ground puts the vehicle back on z = 0 and removes its
+// downward velocity, horizontal velocity and angular velocity, so it rests on its legs until
+// its thrust lifts it off.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "geoflight/math/so3.hpp"
+#include "geoflight/model/quadrotor.hpp"
+#include "geoflight/sim/rigid_body_state.hpp"
+
+namespace geoflight::sim {
+
+struct SimParams {
+  double dt_s = 1e-3;           ///< fixed RK4 step
+  bool ground_enabled = true;   ///< the plane z = 0
+  bool motor_dynamics = true;   ///< first-order lag; off: rotor speed = command
+  void validate() const {
+    if (!(std::isfinite(dt_s) && dt_s > 0.0 && dt_s <= 0.1))
+      throw std::invalid_argument("simulator: dt_s must be in (0, 0.1] s");
+  }
+};
+
+/// A disturbance that is the same at every stage.
+struct ConstantWrench {
+  ExternalWrench w;
+  ExternalWrench operator()(double /*t*/, const RigidBodyState& /*x*/) const noexcept { return w; }
+};
+
+class QuadrotorSim {
+ public:
+  QuadrotorSim(const model::QuadrotorParams& plant, const SimParams& params)
+      : plant_(plant), params_(params) {
+    plant_.validate();
+    params_.validate();
+    A_ = model::allocation_matrix(plant_);
+    I_ = plant_.inertia_kgm2;
+    I_inv_ = I_.inverse();
+    for (int i = 0; i < model::kRotors; ++i) {
+      const auto& r = plant_.rotors[i];
+      rate_up_(i) = r.spin_up_time_constant_s > 0.0 ? 1.0 / r.spin_up_time_constant_s : 0.0;
+      rate_down_(i) = r.spin_down_time_constant_s > 0.0 ? 1.0 / r.spin_down_time_constant_s : 0.0;
+      speed_min_(i) = r.speed_min_radps;
+      speed_max_(i) = r.speed_max_radps;
+    }
+  }
+
+  void reset(const RigidBodyState& x, double t_s = 0.0) noexcept {
+    x_ = x;
+    t_ = t_s;
+    in_contact_ = false;
+  }
+
+  /// One RK4 step of dt_s with rotor speed commands (rad/s) and a disturbance callable
+  /// `ExternalWrench disturbance(double t, const RigidBodyState& x) noexcept`.
+  template <class Disturbance>
+  void step(const model::RotorVector& speed_cmd_radps, const Disturbance& disturbance) noexcept {
+    const double h = params_.dt_s;
+    model::RotorVector cmd = speed_cmd_radps.cwiseMax(speed_min_).cwiseMin(speed_max_);
+    for (int i = 0; i < model::kRotors; ++i)
+      if (!std::isfinite(speed_cmd_radps(i))) cmd(i) = x_.rotor_speed_radps(i);
+    cmd_ = cmd;
+    if (!params_.motor_dynamics) x_.rotor_speed_radps = cmd;
+    for (int i = 0; i < model::kRotors; ++i) {  // a zero time constant is an ideal motor
+      const double rate = cmd(i) > x_.rotor_speed_radps(i) ? rate_up_(i) : rate_down_(i);
+      if (rate == 0.0) x_.rotor_speed_radps(i) = cmd(i);
+    }
+
+    const Derivative k1 = derivative(t_, x_, disturbance);
+    const Derivative k2 = derivative(t_ + 0.5 * h, advance(x_, k1, 0.5 * h), disturbance);
+    const Derivative k3 = derivative(t_ + 0.5 * h, advance(x_, k2, 0.5 * h), disturbance);
+    const Derivative k4 = derivative(t_ + h, advance(x_, k3, h), disturbance);
+    const double w = h / 6.0;
+    x_.p += w * (k1.p + 2.0 * k2.p + 2.0 * k3.p + k4.p);
+    x_.v += w * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v);
+    x_.R += w * (k1.R + 2.0 * k2.R + 2.0 * k3.R + k4.R);
+    x_.omega += w * (k1.omega + 2.0 * k2.omega + 2.0 * k3.omega + k4.omega);
+    x_.rotor_speed_radps += w * (k1.rotor + 2.0 * k2.rotor + 2.0 * k3.rotor + k4.rotor);
+    x_.R = math::project_to_so3(x_.R);
+    t_ += h;
+    apply_ground();
+  }
+
+  void step(const model::RotorVector& speed_cmd_radps, const ExternalWrench& w = {}) noexcept {
+    step(speed_cmd_radps, ConstantWrench{w});
+  }
+
+  const RigidBodyState& state() const noexcept { return x_; }
+  double time_s() const noexcept { return t_; }
+  bool in_ground_contact() const noexcept { return in_contact_; }
+  const model::QuadrotorParams& plant() const noexcept { return plant_; }
+  const SimParams& params() const noexcept { return params_; }
+
+  /// Total thrust (N) and body torque (N m) that rotor speeds w produce: eq. (4).
+  Eigen::Vector4d rotor_wrench(const model::RotorVector& w) const noexcept {
+    return A_ * w.cwiseAbs2();
+  }
+
+ private:
+  struct Derivative {
+    Eigen::Vector3d p, v;
+    Eigen::Matrix3d R;
+    Eigen::Vector3d omega;
+    model::RotorVector rotor;
+  };
+
+  static RigidBodyState advance(const RigidBodyState& x, const Derivative& k, double h) noexcept {
+    RigidBodyState y;
+    y.p = x.p + h * k.p;
+    y.v = x.v + h * k.v;
+    y.R = x.R + h * k.R;
+    y.omega = x.omega + h * k.omega;
+    y.rotor_speed_radps = x.rotor_speed_radps + h * k.rotor;
+    return y;
+  }
+
+  template <class Disturbance>
+  Derivative derivative(double t, const RigidBodyState& x, const Disturbance& disturbance) const noexcept {
+    const ExternalWrench ext = disturbance(t, x);
+    const Eigen::Vector4d w = A_ * x.rotor_speed_radps.cwiseAbs2();  // [tau; u_T], eq. (4)
+    const double u_T = w(3);
+    const double m = plant_.mass_kg;
+    Derivative d;
+    d.p = x.v;
+    d.v = plant_.gravity_mps2 * Eigen::Vector3d::UnitZ() - (u_T / m) * x.R.col(2) + ext.f_e_N / m;
+    d.R = x.R * math::hat(x.omega);
+    d.omega = I_inv_ * (-x.omega.cross(I_ * x.omega) + w.head<3>() + ext.tau_e_Nm);
+    for (int i = 0; i < model::kRotors; ++i) {
+      const double e = cmd_(i) - x.rotor_speed_radps(i);
+      d.rotor(i) = (e > 0.0 ? rate_up_(i) : rate_down_(i)) * e;
+    }
+    return d;
+  }
+
+  void apply_ground() noexcept {
+    if (!params_.ground_enabled) return;
+    in_contact_ = x_.p.z() >= 0.0;
+    if (!in_contact_) return;
+    x_.p.z() = 0.0;
+    x_.v.z() = std::min(x_.v.z(), 0.0);
+    if (x_.v.z() == 0.0) {  // resting (not lifting off): friction holds it in place
+      x_.v.x() = 0.0;
+      x_.v.y() = 0.0;
+      x_.omega.setZero();
+    }
+  }
+
+  model::QuadrotorParams plant_;
+  SimParams params_;
+  Eigen::Matrix4d A_;
+  Eigen::Matrix3d I_, I_inv_;
+  model::RotorVector rate_up_, rate_down_, speed_min_, speed_max_;
+  model::RotorVector cmd_ = model::RotorVector::Zero();
+  RigidBodyState x_;
+  double t_ = 0.0;
+  bool in_contact_ = false;
+};
+
+}  // namespace geoflight::sim

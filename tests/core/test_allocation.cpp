@@ -1,0 +1,116 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "geoflight/model/allocation.hpp"
+
+using namespace geoflight::model;
+
+TEST(AllocationMatrix, PlusLayoutIsEquation4) {
+  const QuadrotorParams p = plus_layout();
+  const double lcT = p.rotors[0].arm_length_m * p.rotors[0].c_T, cQ = p.rotors[0].c_Q(), cT = p.rotors[0].c_T;
+  Eigen::Matrix4d eq4;
+  eq4 << 0, -lcT, 0, lcT,  //
+      lcT, 0, -lcT, 0,     //
+      -cQ, cQ, -cQ, cQ,    //
+      cT, cT, cT, cT;
+  EXPECT_LT((allocation_matrix(p) - eq4).norm(), 1e-18);
+}
+
+TEST(AllocationMatrix, ArDroneIsEquation29InTheFrdFrame) {
+  // Eq. (29) is RotorS's matrix in its FLU body frame; in FRD the pitch and yaw rows flip sign.
+  Eigen::Matrix4d eq29;
+  const double a = 5.44e-7, q = 1.37e-7, t = 8.55e-6;
+  eq29 << -a, a, a, -a,  //
+      -a, a, -a, a,      //
+      -q, -q, q, q,      //
+      t, t, t, t;
+  const Eigen::Matrix4d flu_to_frd = Eigen::Vector4d(1, -1, -1, 1).asDiagonal();
+  const Eigen::Matrix4d A = allocation_matrix(ardrone());
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      EXPECT_NEAR(A(r, c), (flu_to_frd * eq29)(r, c), 0.01 * std::abs(eq29(r, c))) << r << "," << c;
+  // And exactly: 0.09 * 8.54858e-6 * sin 45 deg (REFERENCE.md).
+  EXPECT_NEAR(std::abs(A(0, 0)), 0.09 * 8.54858e-6 * std::sqrt(0.5), 1e-20);
+}
+
+class AllocatorTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(AllocatorTest, FeasibleWrenchRoundTripsExactly) {
+  const QuadrotorParams p = GetParam() ? ardrone() : plus_layout();
+  const Allocator alloc(p);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> w(150.0, 800.0);
+  for (int i = 0; i < 1000; ++i) {
+    RotorVector speeds;
+    for (int k = 0; k < 4; ++k) speeds(k) = w(rng);
+    const Wrench demand = alloc.wrench_from_speeds(speeds);
+    const AllocationResult r = alloc.allocate(demand);
+    EXPECT_FALSE(r.saturated());
+    EXPECT_LT((r.speed_radps - speeds).norm(), 1e-8);
+    EXPECT_NEAR(r.achieved.u_T_N, demand.u_T_N, 1e-12);
+    EXPECT_LT((r.achieved.tau_Nm - demand.tau_Nm).norm(), 1e-14);
+    EXPECT_LT(r.unallocated.tau_Nm.norm() + std::abs(r.unallocated.u_T_N), 1e-12);
+  }
+}
+
+TEST_P(AllocatorTest, InfeasibleDemandsKeepThrustAndRollPitchBeforeYaw) {
+  const QuadrotorParams p = GetParam() ? ardrone() : plus_layout();
+  const Allocator alloc(p);
+  const double w_max = p.rotors[0].speed_max_radps;
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> thrust(0.0, 40.0), tau_rp(-1.0, 1.0), tau_y(-0.3, 0.3);
+  int yaw_only_cut = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Wrench d{thrust(rng), Eigen::Vector3d(tau_rp(rng), tau_rp(rng), tau_y(rng))};
+    const AllocationResult r = alloc.allocate(d);
+    // Speeds always within limits.
+    EXPECT_TRUE((r.speed_radps.array() >= 0.0).all() && (r.speed_radps.array() <= w_max * (1 + 1e-12)).all());
+    // Reported residual is what was really lost.
+    const Wrench got = alloc.wrench_from_speeds(r.speed_radps);
+    EXPECT_NEAR(r.unallocated.u_T_N, d.u_T_N - got.u_T_N, 1e-9);
+    EXPECT_LT((r.unallocated.tau_Nm - (d.tau_Nm - got.tau_Nm)).norm(), 1e-9);
+    // Thrust: kept whenever the zero-torque thrust range contains it.
+    if (d.u_T_N <= alloc.thrust_max_N()) EXPECT_NEAR(got.u_T_N, d.u_T_N, 1e-9);
+    else EXPECT_NEAR(got.u_T_N, alloc.thrust_max_N(), 1e-9);
+    // Roll/pitch: never rotated, only scaled, and never cut while yaw is still held.
+    const double s_rp = got.tau_Nm.head<2>().norm() / d.tau_Nm.head<2>().norm();
+    EXPECT_LT((got.tau_Nm.head<2>() - s_rp * d.tau_Nm.head<2>()).norm(), 1e-9);
+    if (r.roll_pitch_limited) {  // yaw never took authority that roll/pitch could have used
+      const Wrench no_yaw = alloc.allocate(Wrench{d.u_T_N, {d.tau_Nm.x(), d.tau_Nm.y(), 0.0}}).achieved;
+      EXPECT_GE(got.tau_Nm.head<2>().norm(), no_yaw.tau_Nm.head<2>().norm() - 1e-9);
+    }
+    if (r.yaw_limited && !r.roll_pitch_limited) {
+      ++yaw_only_cut;
+      EXPECT_LT((got.tau_Nm.head<2>() - d.tau_Nm.head<2>()).norm(), 1e-9);
+      EXPECT_LT(std::abs(got.tau_Nm.z()), std::abs(d.tau_Nm.z()));
+      EXPECT_GE(got.tau_Nm.z() * d.tau_Nm.z(), 0.0);
+    }
+  }
+  EXPECT_GT(yaw_only_cut, 50);  // the sampled demands do exercise the yaw-first case
+}
+
+TEST_P(AllocatorTest, NonFiniteDemandGivesFiniteSpeeds) {
+  const Allocator alloc(GetParam() ? ardrone() : plus_layout());
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  for (const Wrench& d : {Wrench{nan, {0, 0, 0}}, Wrench{inf, {nan, 1, -inf}}, Wrench{-inf, {inf, inf, inf}}}) {
+    const AllocationResult r = alloc.allocate(d);
+    EXPECT_TRUE(r.speed_radps.allFinite());
+    EXPECT_TRUE((r.speed_radps.array() >= 0.0).all() && (r.speed_radps.array() <= 838.0).all());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Layouts, AllocatorTest, ::testing::Values(true, false));
+
+TEST(Vehicle, ValidationRejectsBadParameters) {
+  QuadrotorParams p = ardrone();
+  p.mass_kg = -1;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = ardrone();
+  p.inertia_kgm2(0, 0) = -0.1;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = ardrone();
+  for (auto& r : p.rotors) r.angle_rad = 0.0;  // all rotors on one arm: singular eq. (4)
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  EXPECT_NO_THROW(ardrone().validate());
+}
