@@ -54,40 +54,55 @@ TEST_P(AllocatorTest, FeasibleWrenchRoundTripsExactly) {
   }
 }
 
-TEST_P(AllocatorTest, InfeasibleDemandsKeepThrustAndRollPitchBeforeYaw) {
+TEST_P(AllocatorTest, InfeasibleDemandsKeepRollPitchAndThrustBeforeYaw) {
   const QuadrotorParams p = GetParam() ? ardrone() : plus_layout();
   const Allocator alloc(p);
   const double w_max = p.rotors[0].speed_max_radps;
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> thrust(0.0, 40.0), tau_rp(-1.0, 1.0), tau_y(-0.3, 0.3);
-  int yaw_only_cut = 0;
+  int yaw_only_cut = 0, thrust_cut = 0, rp_cut = 0;
   for (int i = 0; i < 5000; ++i) {
     const Wrench d{thrust(rng), Eigen::Vector3d(tau_rp(rng), tau_rp(rng), tau_y(rng))};
     const AllocationResult r = alloc.allocate(d);
     // Speeds always within limits.
     EXPECT_TRUE((r.speed_radps.array() >= 0.0).all() && (r.speed_radps.array() <= w_max * (1 + 1e-12)).all());
-    // Reported residual is what was really lost.
+    // The reported residual is what was really lost.
     const Wrench got = alloc.wrench_from_speeds(r.speed_radps);
     EXPECT_NEAR(r.unallocated.u_T_N, d.u_T_N - got.u_T_N, 1e-9);
     EXPECT_LT((r.unallocated.tau_Nm - (d.tau_Nm - got.tau_Nm)).norm(), 1e-9);
-    // Thrust: kept whenever the zero-torque thrust range contains it.
-    if (d.u_T_N <= alloc.thrust_max_N()) EXPECT_NEAR(got.u_T_N, d.u_T_N, 1e-9);
-    else EXPECT_NEAR(got.u_T_N, alloc.thrust_max_N(), 1e-9);
-    // Roll/pitch: never rotated, only scaled, and never cut while yaw is still held.
+    // Roll/pitch is never rotated, only scaled.
     const double s_rp = got.tau_Nm.head<2>().norm() / d.tau_Nm.head<2>().norm();
+    EXPECT_LE(s_rp, 1.0 + 1e-9);
     EXPECT_LT((got.tau_Nm.head<2>() - s_rp * d.tau_Nm.head<2>()).norm(), 1e-9);
-    if (r.roll_pitch_limited) {  // yaw never took authority that roll/pitch could have used
-      const Wrench no_yaw = alloc.allocate(Wrench{d.u_T_N, {d.tau_Nm.x(), d.tau_Nm.y(), 0.0}}).achieved;
-      EXPECT_GE(got.tau_Nm.head<2>().norm(), no_yaw.tau_Nm.head<2>().norm() - 1e-9);
-    }
-    if (r.yaw_limited && !r.roll_pitch_limited) {
+    // Yaw is given up first: asking for yaw never costs thrust or roll/pitch.
+    const Wrench no_yaw = alloc.allocate(Wrench{d.u_T_N, {d.tau_Nm.x(), d.tau_Nm.y(), 0.0}}).achieved;
+    EXPECT_LE(std::abs(got.u_T_N - d.u_T_N), std::abs(no_yaw.u_T_N - d.u_T_N) + 1e-9);
+    EXPECT_GE(got.tau_Nm.head<2>().norm(), no_yaw.tau_Nm.head<2>().norm() - 1e-9);
+    EXPECT_LE(std::abs(got.tau_Nm.z()), std::abs(d.tau_Nm.z()) + 1e-12);
+    EXPECT_GE(got.tau_Nm.z() * d.tau_Nm.z(), -1e-15);
+    if (r.yaw_limited && !r.roll_pitch_limited && !r.thrust_limited) {
       ++yaw_only_cut;
+      EXPECT_NEAR(got.u_T_N, d.u_T_N, 1e-9);
       EXPECT_LT((got.tau_Nm.head<2>() - d.tau_Nm.head<2>()).norm(), 1e-9);
-      EXPECT_LT(std::abs(got.tau_Nm.z()), std::abs(d.tau_Nm.z()));
-      EXPECT_GE(got.tau_Nm.z() * d.tau_Nm.z(), 0.0);
+    }
+    if (r.roll_pitch_limited) {
+      ++rp_cut;
+      // Maximal: no total thrust would have carried more of the roll/pitch demand.
+      for (double u : {0.0, 5.0, 12.0, 18.0, 24.0}) {
+        const Wrench other = alloc.allocate(Wrench{u, {d.tau_Nm.x(), d.tau_Nm.y(), 0.0}}).achieved;
+        EXPECT_LE(other.tau_Nm.head<2>().norm(), got.tau_Nm.head<2>().norm() + 1e-9);
+      }
+    }
+    if (r.thrust_limited && !r.roll_pitch_limited) {
+      ++thrust_cut;
+    }
+    if (!r.thrust_limited) {
+      EXPECT_NEAR(got.u_T_N, d.u_T_N, 1e-9);
     }
   }
-  EXPECT_GT(yaw_only_cut, 50);  // the sampled demands do exercise the yaw-first case
+  EXPECT_GT(yaw_only_cut, 50);  // the sampled demands exercise every case
+  EXPECT_GT(thrust_cut, 50);
+  EXPECT_GT(rp_cut, 50);
 }
 
 TEST_P(AllocatorTest, NonFiniteDemandGivesFiniteSpeeds) {

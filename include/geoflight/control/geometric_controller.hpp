@@ -14,8 +14,8 @@
 #include <stdexcept>
 
 #include "geoflight/control/controller_status.hpp"
+#include "geoflight/control/desired_attitude.hpp"
 #include "geoflight/math/so3.hpp"
-#include "geoflight/math/unit_vector.hpp"
 #include "geoflight/model/quadrotor.hpp"
 #include "geoflight/model/wrench.hpp"
 #include "geoflight/sim/rigid_body_state.hpp"
@@ -36,10 +36,11 @@ struct ControllerParams {
   GeometricGains gains;
   double outer_rate_hz = 1000.0;  ///< position loop (the paper's ROS: 100 Hz)
   double inner_rate_hz = 1000.0;  ///< attitude loop
-  /// |e_p| is saturated here so that a far set-point asks for a bounded tilt (RotorS's Lee
-  /// controller flips the vehicle on 10 m steps without it).
-  double max_position_error_m = 3.0;
-  double max_velocity_error_mps = 5.0;
+  /// The position term is saturated so that a far set-point is approached at a bounded speed
+  /// (RotorS's Lee controller flips the vehicle on 10 m steps without it): K_p e_p is replaced
+  /// by K_v sat(K_v^-1 K_p e_p), with |sat(r)| <= this speed. Unsaturated, it is eq. (11).
+  double max_approach_speed_mps = 4.0;
+  double max_velocity_error_mps = 20.0;
   double max_tilt_rad = 1.0;  ///< largest angle between z_b,d and e3 (57 deg)
   /// Thrust limits of the command, N. Filled from the vehicle by default (0 = from rotors).
   double thrust_min_N = 0.0;
@@ -51,7 +52,7 @@ struct ControllerParams {
       throw std::invalid_argument("controller: gains K_p, K_v, K_R, K_omega must be positive and finite");
     if (!(outer_rate_hz > 0.0 && inner_rate_hz > 0.0 && std::isfinite(outer_rate_hz) && std::isfinite(inner_rate_hz)))
       throw std::invalid_argument("controller: loop rates must be positive");
-    if (!(max_position_error_m > 0.0 && max_velocity_error_mps > 0.0))
+    if (!(max_approach_speed_mps > 0.0 && max_velocity_error_mps > 0.0))
       throw std::invalid_argument("controller: error saturations must be positive");
     if (!(max_tilt_rad > 0.0 && max_tilt_rad < 0.5 * math::kPi))
       throw std::invalid_argument("controller: max_tilt_rad must be in (0, pi/2)");
@@ -94,6 +95,12 @@ class GeometricController {
     if (!(params_.thrust_max_N > params_.thrust_min_N))
       throw std::invalid_argument("controller: thrust_max_N must exceed thrust_min_N");
     last_.wrench.u_T_N = std::clamp(m_ * g_, params_.thrust_min_N, params_.thrust_max_N);
+    const Eigen::Matrix4d A = model::allocation_matrix(nominal);
+    for (int k = 0; k < 3; ++k) {
+      tau_max_(k) = 0.0;
+      for (int i = 0; i < model::kRotors; ++i)
+        tau_max_(k) += std::abs(A(k, i)) * nominal.rotors[i].speed_max_radps * nominal.rotors[i].speed_max_radps;
+    }
   }
 
   /// Disturbance compensation (beyond the paper): the estimated external force (world) is
@@ -124,77 +131,79 @@ class GeometricController {
     Eigen::Vector3d e_v = x.v - ref.v;
     last_.e_p = e_p;
     last_.e_v = e_v;
-    Eigen::Vector3d de_p = e_v;
-    if (e_p.norm() > params_.max_position_error_m) {
-      const Eigen::Vector3d n = e_p.normalized();
-      e_p = params_.max_position_error_m * n;
-      de_p = (e_v - n * n.dot(e_v)) * (params_.max_position_error_m / last_.e_p.norm());
+    const GeometricGains& k = params_.gains;
+    // r = K_v^-1 K_p e_p: the speed at which the position term alone would fly home.
+    Eigen::Vector3d r = k.K_p.cwiseProduct(e_p).cwiseQuotient(k.K_v);
+    Eigen::Vector3d dr = k.K_p.cwiseProduct(e_v).cwiseQuotient(k.K_v);
+    const double r_norm = r.norm();
+    if (r_norm > params_.max_approach_speed_mps) {
+      const Eigen::Vector3d n = r / r_norm;
+      const double scale = params_.max_approach_speed_mps / r_norm;
+      dr = scale * (dr - n * n.dot(dr));
+      r *= scale;
       outer_status_ |= kStatusPositionErrorSaturated;
     }
     if (e_v.norm() > params_.max_velocity_error_mps) {
       e_v *= params_.max_velocity_error_mps / e_v.norm();
       outer_status_ |= kStatusVelocityErrorSaturated;
     }
-    const GeometricGains& k = params_.gains;
     // F_d = -A (eq. 11-12), with the estimated external force compensated.
-    Eigen::Vector3d F = k.K_p.cwiseProduct(e_p) + k.K_v.cwiseProduct(e_v) + m_ * g_ * e3 - m_ * ref.a - f_e_hat_;
+    Eigen::Vector3d F = k.K_v.cwiseProduct(r + e_v) + m_ * g_ * e3 - m_ * ref.a - f_e_hat_;
     // Its derivatives for omega_d: the acceleration error comes from the model with the last
     // thrust command; the second derivative keeps the reference snap and the K_p term.
-    const Eigen::Vector3d a_model = g_ * e3 - (last_.wrench.u_T_N / m_) * x.R.col(2) + f_e_hat_ / m_;
-    const Eigen::Vector3d dde_p = a_model - ref.a;
-    Eigen::Vector3d dF = k.K_p.cwiseProduct(de_p) + k.K_v.cwiseProduct(dde_p) - m_ * ref.j;
-    Eigen::Vector3d ddF = k.K_p.cwiseProduct(dde_p) - m_ * ref.s;
-
-    // Tilt guard: z_b,d within max_tilt of e3, and never pointing the thrust downward.
-    const double horiz = F.head<2>().norm();
-    const double min_vertical = horiz / std::tan(params_.max_tilt_rad);
-    if (F.z() < min_vertical) {
-      F.z() = std::max(min_vertical, 1e-3 * m_ * g_);
-      dF.setZero();
-      ddF.setZero();
-      outer_status_ |= kStatusTiltLimited;
-    }
-    last_.F_d = F;
-
-    // R_d from z_b,d and the heading x_c = [cos psi, sin psi, 0] (eq. 8), with derivatives.
-    const math::UnitVectorDerivatives b3 = math::normalize_with_derivatives(F, dF, ddF);
-    const double cy = std::cos(ref.yaw), sy = std::sin(ref.yaw);
-    Eigen::Vector3d xc(cy, sy, 0.0);
-    Eigen::Vector3d dxc = ref.yaw_rate * Eigen::Vector3d(-sy, cy, 0.0);
-    Eigen::Vector3d ddxc = ref.yaw_acc * Eigen::Vector3d(-sy, cy, 0.0) - ref.yaw_rate * ref.yaw_rate * xc;
-    Eigen::Vector3d C = b3.u.cross(xc);
-    if (C.norm() < 1e-6) {
-      // Heading parallel to z_b,d: keep the previous R_d's x axis (or the body's) instead.
-      outer_status_ |= kStatusHeadingSingular;
-      xc = last_.R_d.col(0);
-      if (b3.u.cross(xc).norm() < 1e-6) xc = x.R.col(0);
-      if (b3.u.cross(xc).norm() < 1e-6) xc = x.R.col(1);
-      dxc.setZero();
-      ddxc.setZero();
-      C = b3.u.cross(xc);
-    }
-    const Eigen::Vector3d dC = b3.du.cross(xc) + b3.u.cross(dxc);
-    const Eigen::Vector3d ddC = b3.ddu.cross(xc) + 2.0 * b3.du.cross(dxc) + b3.u.cross(ddxc);
-    const math::UnitVectorDerivatives b2 = math::normalize_with_derivatives(C, dC, ddC);
-    const Eigen::Vector3d b1 = b2.u.cross(b3.u);
-    const Eigen::Vector3d db1 = b2.du.cross(b3.u) + b2.u.cross(b3.du);
-    const Eigen::Vector3d ddb1 = b2.ddu.cross(b3.u) + 2.0 * b2.du.cross(b3.du) + b2.u.cross(b3.ddu);
-
-    Eigen::Matrix3d Rd, dRd, ddRd;
-    Rd << b1, b2.u, b3.u;
-    dRd << db1, b2.du, b3.du;
-    ddRd << ddb1, b2.ddu, b3.ddu;
-    // R_d' = R_d S(omega_d);  R_d'' = R_d (S(omega_d)^2 + S(omega_dot_d)).
-    const Eigen::Vector3d omega_d = math::vee(Rd.transpose() * dRd);
-    const Eigen::Matrix3d W = math::hat(omega_d);
-    const Eigen::Vector3d omega_dot_d = math::vee(Rd.transpose() * ddRd - W * W);
-    if (!(Rd.allFinite() && omega_d.allFinite() && omega_dot_d.allFinite())) {
+    if (!F.allFinite()) {  // overflow from an absurd (if finite) state or reference
       outer_status_ |= kStatusNonfiniteReference;
       return;
     }
-    last_.R_d = Rd;
-    last_.omega_d = omega_d;
-    last_.omega_dot_d = omega_dot_d;
+    const Eigen::Vector3d a_model = g_ * e3 - (last_.wrench.u_T_N / m_) * x.R.col(2) + f_e_hat_ / m_;
+    const Eigen::Vector3d dde_p = a_model - ref.a;
+    Eigen::Vector3d dF = k.K_v.cwiseProduct(dr + dde_p) - m_ * ref.j;
+    Eigen::Vector3d ddF = (outer_status_ & kStatusPositionErrorSaturated ? Eigen::Vector3d::Zero()
+                                                                          : Eigen::Vector3d(k.K_p.cwiseProduct(dde_p))) -
+                          m_ * ref.s;
+
+    // Tilt guard: z_b,d within max_tilt of e3 and never pointing the thrust downward. The
+    // vertical part is kept (it holds altitude); the horizontal part is shortened.
+    const double min_vertical = 0.05 * m_ * g_;
+    if (F.z() < min_vertical) {
+      F.z() = min_vertical;
+      outer_status_ |= kStatusTiltLimited;
+    }
+    const double max_horizontal = F.z() * std::tan(params_.max_tilt_rad);
+    const double horizontal = F.head<2>().norm();
+    if (horizontal > max_horizontal) {
+      F.head<2>() *= max_horizontal / horizontal;
+      outer_status_ |= kStatusTiltLimited;
+    }
+    if (outer_status_ & kStatusTiltLimited) {
+      dF.setZero();
+      ddF.setZero();
+    }
+    // Thrust guard: |F_d| within what the rotors give, keeping the vertical part (altitude)
+    // and shortening the horizontal part.
+    if (F.norm() > params_.thrust_max_N) {
+      const double vertical = std::min(F.z(), params_.thrust_max_N);
+      const double room = std::sqrt(params_.thrust_max_N * params_.thrust_max_N - vertical * vertical);
+      const double h = F.head<2>().norm();
+      if (h > 0.0) F.head<2>() *= room / h;
+      F.z() = vertical;
+      dF.setZero();
+      ddF.setZero();
+      outer_status_ |= kStatusThrustClamped;
+    }
+    last_.F_d = F;
+
+    // R_d (eq. 8) with its feed-forward rates; the previous R_d's heading is the fallback.
+    const DesiredAttitude att =
+        desired_attitude(F, dF, ddF, ref.yaw, ref.yaw_rate, ref.yaw_acc, last_.R_d.col(0));
+    if (att.heading_singular) outer_status_ |= kStatusHeadingSingular;
+    if (!(att.R_d.allFinite() && att.omega_d.allFinite() && att.omega_dot_d.allFinite())) {
+      outer_status_ |= kStatusNonfiniteReference;
+      return;
+    }
+    last_.R_d = att.R_d;
+    last_.omega_d = att.omega_d;
+    last_.omega_dot_d = att.omega_dot_d;
   }
 
   /// Inner loop (eqs. 10, 11, 13): u_T along the current attitude, and the torque.
@@ -223,12 +232,30 @@ class GeometricController {
       tau.setZero();
       status |= kStatusNonfiniteState;
     }
+    tau = tau.cwiseMax(-tau_max_).cwiseMin(tau_max_);  // beyond what any rotor setting gives
     last_.e_R = e_R;
     last_.e_omega = e_omega;
     last_.wrench.u_T_N = u_T;
     last_.wrench.tau_Nm = tau;
     last_.status = status;
     return last_;
+  }
+
+  /// Attitude mode: the inner loop alone, tracking a given R_d(t) with its rates (in the R_d
+  /// frame) and a thrust magnitude u_T along the current z_b.
+  const ControllerOutput& update_attitude(const sim::RigidBodyState& x, const Eigen::Matrix3d& R_d,
+                                          const Eigen::Vector3d& omega_d, const Eigen::Vector3d& omega_dot_d,
+                                          double u_T_N) noexcept {
+    outer_status_ = kStatusOk;
+    if (R_d.allFinite() && omega_d.allFinite() && omega_dot_d.allFinite() && std::isfinite(u_T_N)) {
+      last_.R_d = math::project_to_so3(R_d);
+      last_.omega_d = omega_d;
+      last_.omega_dot_d = omega_dot_d;
+      last_.F_d = u_T_N * last_.R_d.col(2);
+    } else {
+      outer_status_ |= kStatusNonfiniteReference;
+    }
+    return update_inner(x);
   }
 
   /// Both loops in one call, for a controller run at a single rate.
@@ -241,8 +268,10 @@ class GeometricController {
   const ControllerParams& params() const noexcept { return params_; }
 
  private:
+  /// Finite, and R a rotation: anything else is a corrupted state, not a flight condition.
   static bool state_finite(const sim::RigidBodyState& x) noexcept {
-    return x.p.allFinite() && x.v.allFinite() && x.R.allFinite() && x.omega.allFinite();
+    return x.p.allFinite() && x.v.allFinite() && x.R.allFinite() && x.omega.allFinite() &&
+           math::orthogonality_error(x.R) < 1e-3 && x.R.determinant() > 0.0;
   }
 
   static bool reference_finite(const trajectory::FlatReference& r) noexcept {
@@ -274,6 +303,7 @@ class GeometricController {
   Eigen::Matrix3d I_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d f_e_hat_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d tau_e_hat_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tau_max_ = Eigen::Vector3d::Zero();
   ControllerOutput last_;
   trajectory::FlatReference last_ref_{};
   bool have_ref_ = false;

@@ -1,9 +1,12 @@
 #pragma once
 // Inverse of eq. (4): wrench (u_T, tau) -> rotor speeds, within the rotor speed limits.
 //
-// When the demand cannot be met exactly, priorities follow PX4's spirit: total thrust is kept
-// first (clamped to what the rotors can give), then roll/pitch torque (scaled down along its
-// own direction), and yaw torque is given up first. What could not be allocated is reported.
+// When the demand cannot be met exactly, priorities follow PX4's mixer: roll/pitch torque is
+// kept first (scaled down along its own direction only when no total thrust could carry it),
+// then the total thrust (the feasible value nearest the demand), and yaw torque is given up
+// first. A vehicle that keeps its attitude can recover its altitude; one that keeps thrust at
+// the rotor limit with no roll/pitch authority left flips. What could not be allocated is
+// reported.
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -38,6 +41,8 @@ class Allocator {
       w2_max_(i) = p.rotors[i].speed_max_radps * p.rotors[i].speed_max_radps;
     }
     per_newton_ = A_inv_.col(3);
+    if (!(per_newton_.array() > 0.0).all())
+      throw std::invalid_argument("vehicle: every rotor must carry a share of a pure thrust demand");
     // Thrust range reachable with zero torque: every rotor's w^2 = u_T * per_newton_ in range.
     thrust_min_N_ = 0.0;
     thrust_max_N_ = INFINITY;
@@ -65,19 +70,24 @@ class Allocator {
     }
     RotorVector w2 = A_inv_ * Eigen::Vector4d(d.tau_Nm.x(), d.tau_Nm.y(), d.tau_Nm.z(), d.u_T_N);
     if (!((w2.array() >= w2_min_.array()).all() && (w2.array() <= w2_max_.array()).all())) {
-      // Stage 1: thrust alone, clamped to the zero-torque thrust range.
-      const double u = std::clamp(d.u_T_N, thrust_min_N_, thrust_max_N_);
-      out.thrust_limited = (u != d.u_T_N);
-      // Stages 2 and 3: the largest roll/pitch fraction s for which some yaw fraction y keeps
-      // every rotor in range, then the largest such y.
-      const RotorVector x0 = u * per_newton_;
       const RotorVector d_rp = A_inv_.col(0) * d.tau_Nm.x() + A_inv_.col(1) * d.tau_Nm.y();
       const RotorVector d_y = A_inv_.col(2) * d.tau_Nm.z();
-      double s = 0.0, y = 0.0;
-      fractions(x0, d_rp, d_y, s, y);
+      // 1. Roll/pitch: the largest fraction s for which some total thrust keeps every rotor in range.
+      double u_lo = 0.0, u_hi = 0.0;
+      const double s = roll_pitch_fraction(d_rp, u_lo, u_hi);
+      // 2. Thrust: the feasible value nearest the demand.
+      const double u = std::clamp(d.u_T_N, u_lo, u_hi);
+      // 3. Yaw: what authority is left.
+      const RotorVector x = u * per_newton_ + s * d_rp;
+      const double y = feasible_fraction(x, d_y);
       out.roll_pitch_limited = s < 1.0 && (d.tau_Nm.x() != 0.0 || d.tau_Nm.y() != 0.0);
+      out.thrust_limited = u != d.u_T_N;
       out.yaw_limited = y < 1.0 && d.tau_Nm.z() != 0.0;
-      w2 = x0 + s * d_rp + y * d_y;
+      w2 = x + y * d_y;
+      if (!w2.allFinite()) {  // overflow from an absurd demand: thrust alone
+        w2 = std::clamp(d.u_T_N, thrust_min_N_, thrust_max_N_) * per_newton_;
+        out.roll_pitch_limited = out.yaw_limited = true;
+      }
     }
     for (int i = 0; i < kRotors; ++i) {
       const double c = std::clamp(w2(i), w2_min_(i), w2_max_(i));  // round-off only
@@ -102,43 +112,38 @@ class Allocator {
   double thrust_max_N() const noexcept { return thrust_max_N_; }
 
  private:
-  /// Lexicographic maximum of (s, y) in [0, 1]^2 subject to w2_min <= x0 + s d_s + y d_y <=
-  /// w2_max, where x0 is feasible. Exact, by Fourier-Motzkin elimination of y: every pair of
-  /// an upper and a lower bound on y gives one linear bound on s.
-  void fractions(const RotorVector& x0, const RotorVector& d_s, const RotorVector& d_y, double& s_out,
-                 double& y_out) const noexcept {
-    // Rows a s + b y <= r: rotor upper and lower limits, then y <= 1 and -y <= 0.
-    constexpr int n = 2 * kRotors + 2;
-    double a[n], b[n], r[n];
-    for (int i = 0; i < kRotors; ++i) {
-      a[i] = d_s(i), b[i] = d_y(i), r[i] = w2_max_(i) - x0(i);
-      a[kRotors + i] = -d_s(i), b[kRotors + i] = -d_y(i), r[kRotors + i] = x0(i) - w2_min_(i);
-    }
-    a[n - 2] = 0.0, b[n - 2] = 1.0, r[n - 2] = 1.0;
-    a[n - 1] = 0.0, b[n - 1] = -1.0, r[n - 1] = 0.0;
+  /// Largest s in [0, 1] such that some thrust u puts w2_min <= u c + s d <= w2_max (c =
+  /// per_newton_ > 0), with the interval [u_lo, u_hi] of such thrusts at that s. Exact: each
+  /// rotor bounds u from both sides, and every (lower i, upper j) pair bounds s linearly.
+  double roll_pitch_fraction(const RotorVector& d, double& u_lo, double& u_hi) const noexcept {
     double s = 1.0;
-    for (int i = 0; i < n; ++i) {
-      if (b[i] == 0.0) {
-        if (a[i] > 0.0) s = std::min(s, r[i] / a[i]);
-        continue;
-      }
-      if (b[i] < 0.0) continue;
-      for (int j = 0; j < n; ++j) {  // i bounds y from above, j from below
-        if (!(b[j] < 0.0)) continue;
-        const double alpha = a[i] / b[i] - a[j] / b[j];
-        const double beta = r[i] / b[i] - r[j] / b[j];
+    for (int i = 0; i < kRotors; ++i) {
+      for (int j = 0; j < kRotors; ++j) {
+        // (w2_min_i - s d_i) / c_i <= (w2_max_j - s d_j) / c_j
+        const double alpha = d(j) / per_newton_(j) - d(i) / per_newton_(i);
+        const double beta = w2_max_(j) / per_newton_(j) - w2_min_(i) / per_newton_(i);
         if (alpha > 0.0) s = std::min(s, beta / alpha);
       }
     }
     s = std::max(s, 0.0);
-    double y_hi = 1.0, y_lo = 0.0;
-    for (int i = 0; i < n; ++i) {
-      if (b[i] > 0.0) y_hi = std::min(y_hi, (r[i] - a[i] * s) / b[i]);
-      else if (b[i] < 0.0) y_lo = std::max(y_lo, (r[i] - a[i] * s) / b[i]);
+    u_lo = -INFINITY;
+    u_hi = INFINITY;
+    for (int i = 0; i < kRotors; ++i) {
+      u_lo = std::max(u_lo, (w2_min_(i) - s * d(i)) / per_newton_(i));
+      u_hi = std::min(u_hi, (w2_max_(i) - s * d(i)) / per_newton_(i));
     }
-    s_out = s;
-    y_out = std::clamp(y_hi, 0.0, 1.0);
-    (void)y_lo;  // equals y_hi at the optimum up to round-off when s is limited
+    if (u_lo > u_hi) u_lo = u_hi = 0.5 * (u_lo + u_hi);  // round-off at the optimum
+    return s;
+  }
+
+  /// Largest s in [0, 1] with w2_min <= x + s d <= w2_max for every rotor (x is feasible).
+  double feasible_fraction(const RotorVector& x, const RotorVector& d) const noexcept {
+    double s = 1.0;
+    for (int i = 0; i < kRotors; ++i) {
+      if (d(i) > 0.0) s = std::min(s, (w2_max_(i) - x(i)) / d(i));
+      else if (d(i) < 0.0) s = std::min(s, (w2_min_(i) - x(i)) / d(i));
+    }
+    return std::max(s, 0.0);
   }
 
   Eigen::Matrix4d A_, A_inv_;
