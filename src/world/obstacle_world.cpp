@@ -165,14 +165,14 @@ bool mesh_contains(const Entry& e, const Eigen::Vector3d& q) {
   static const Eigen::Vector3d dirs[3] = {Eigen::Vector3d(0.5773502691896258, 0.5773502691896257, 0.5773502691896259),
                                           Eigen::Vector3d(-0.2672612419124244, 0.8017837257372732, -0.5345224838248488),
                                           Eigen::Vector3d(0.8164965809277261, -0.4082482904638630, -0.4082482904638631)};
-  int votes = 0;
-  for (const Eigen::Vector3d& d : dirs) {
+  auto odd = [&](const Eigen::Vector3d& d) {
     int hits = 0;
     for (std::size_t i = 0; i + 2 < e.corners.size(); i += 3)
       if (ray_hits(q, d, e.corners[i], e.corners[i + 1], e.corners[i + 2])) ++hits;
-    votes += hits & 1;
-  }
-  return votes >= 2;
+    return (hits & 1) != 0;
+  };
+  const bool a = odd(dirs[0]), b = odd(dirs[1]);
+  return a == b ? a : odd(dirs[2]);  // the third ray only breaks a tie
 }
 
 // Analytic inside test and nearest surface point for the primitives (FCL reports no
