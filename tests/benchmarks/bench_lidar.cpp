@@ -12,8 +12,8 @@ using geoflight::sensors::LidarParams;
 using geoflight::sensors::LidarScanner;
 using geoflight::sensors::Scan;
 
-geoflight::testing::Scene bench_scene() {
-  geoflight::testing::Scene s;
+geoflight::testing::lidar_scene::Scene bench_scene() {
+  geoflight::testing::lidar_scene::Scene s;
   s.cylinders = {{3.0, 3.0, 0.7, 3.0}, {5.0, 5.5, 0.5, 7.0}, {8.0, 8.0, 0.2, 10.0}};
   s.boxes = {{{-4.0, -3.0, -4.0}, {-2.0, 1.0, 0.0}}, {{6.0, -5.0, -2.5}, {9.0, -4.0, 0.0}}};
   s.ground = true;

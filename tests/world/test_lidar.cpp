@@ -18,9 +18,9 @@ using geoflight::sensors::LidarMount;
 using geoflight::sensors::LidarParams;
 using geoflight::sensors::LidarScanner;
 using geoflight::sensors::Scan;
-using geoflight::testing::Box;
-using geoflight::testing::Cylinder;
-using geoflight::testing::Scene;
+using geoflight::testing::lidar_scene::Box;
+using geoflight::testing::lidar_scene::Cylinder;
+using geoflight::testing::lidar_scene::Scene;
 
 Scene paper_like_scene() {
   Scene s;
@@ -54,12 +54,12 @@ Comparison compare(const Scene& scene, const LidarParams& p, const Scan& scan) {
     const auto h = scene.cast_hit(o, d);
     const auto h_in = scene.cast_hit(o, d, 1e-4);
     const auto h_out = scene.cast_hit(o, d, -1e-4);
-    auto in_range = [&](const std::optional<geoflight::testing::Scene::Hit>& x) {
+    auto in_range = [&](const std::optional<geoflight::testing::lidar_scene::Scene::Hit>& x) {
       return x && x->t >= p.range_min_m && x->t <= p.range_max_m;
     };
     const bool same_face = static_cast<bool>(h_in) == static_cast<bool>(h_out) &&
                            (!h_in || (h_in->shape == h_out->shape && h && h->shape == h_in->shape));
-    const bool grazing_curve = h && h->part == geoflight::testing::Scene::Part::kCurved && h_in && h_out &&
+    const bool grazing_curve = h && h->part == geoflight::testing::lidar_scene::Scene::Part::kCurved && h_in && h_out &&
                                h_out->t - h_in->t > 2e-3;
     if (in_range(h_in) != in_range(h_out) || !same_face || grazing_curve) {
       ++c.skipped;

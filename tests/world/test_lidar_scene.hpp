@@ -13,7 +13,7 @@
 #include "geoflight/math/constants.hpp"
 #include "geoflight/world/triangle_mesh.hpp"
 
-namespace geoflight::testing {
+namespace geoflight::testing::lidar_scene {
 
 struct Box {
   Eigen::Vector3d min, max;
@@ -193,4 +193,4 @@ inline double Scene::surface_distance(const Eigen::Vector3d& p, bool include_gro
   return best;
 }
 
-}  // namespace geoflight::testing
+}  // namespace geoflight::testing::lidar_scene

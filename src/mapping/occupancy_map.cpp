@@ -1,0 +1,355 @@
+#include "geoflight/mapping/occupancy_map.hpp"
+
+#include <fcl/geometry/octree/octree.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace geoflight::mapping {
+
+namespace {
+
+void validate(const OccupancyMapParams& p) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("OccupancyMapParams: " + what); };
+  auto finite_positive = [](double x) { return std::isfinite(x) && x > 0.0; };
+  if (!finite_positive(p.resolution_m)) fail("resolution_m must be positive");
+  if (!finite_positive(p.insert_max_range_m)) fail("insert_max_range_m must be positive");
+  if (!(p.clear_range_m >= 0.0) || !std::isfinite(p.clear_range_m)) fail("clear_range_m must be >= 0");
+  if (p.clear_every_n_scans < 0) fail("clear_every_n_scans must be >= 0 (0: never clear)");
+  if (!(p.clear_stop_short_m >= 0.0) || !std::isfinite(p.clear_stop_short_m)) fail("clear_stop_short_m must be >= 0");
+  if (!(p.ground_clearance_m >= 0.0) || !std::isfinite(p.ground_clearance_m)) fail("ground_clearance_m must be >= 0");
+  if (!(p.prob_hit > 0.5 && p.prob_hit < 1.0)) fail("prob_hit must lie in (0.5, 1)");
+  if (!(p.prob_miss > 0.0 && p.prob_miss < 0.5)) fail("prob_miss must lie in (0, 0.5)");
+  if (!(p.clamp_min > 0.0 && p.clamp_min < p.occupancy_threshold && p.occupancy_threshold < p.clamp_max &&
+        p.clamp_max < 1.0))
+    fail("need 0 < clamp_min < occupancy_threshold < clamp_max < 1");
+}
+
+// Open-addressing set of packed octree keys, cleared in O(1) by a generation stamp, so a
+// scan's deduplication allocates nothing once the table has grown to the scan's size
+// (octomap's KeySet allocates a node per insert).
+class FlatKeySet {
+ public:
+  void clear() noexcept {
+    keys_.clear();
+    if (++stamp_ == 0) {  // wrapped: forget every slot explicitly
+      std::fill(slot_stamp_.begin(), slot_stamp_.end(), 0u);
+      stamp_ = 1;
+    }
+  }
+  bool insert(std::uint64_t k) {
+    if (2 * (keys_.size() + 1) > slots_.size()) grow();
+    std::size_t i = slot(k);
+    while (slot_stamp_[i] == stamp_) {
+      if (slots_[i] == k) return false;
+      i = (i + 1) & mask_;
+    }
+    slot_stamp_[i] = stamp_;
+    slots_[i] = k;
+    keys_.push_back(k);
+    return true;
+  }
+  bool contains(std::uint64_t k) const noexcept {
+    if (slots_.empty()) return false;
+    std::size_t i = slot(k);
+    while (slot_stamp_[i] == stamp_) {
+      if (slots_[i] == k) return true;
+      i = (i + 1) & mask_;
+    }
+    return false;
+  }
+  const std::vector<std::uint64_t>& keys() const noexcept { return keys_; }  // insertion order
+
+ private:
+  std::size_t slot(std::uint64_t k) const noexcept {
+    return static_cast<std::size_t>((k * 0x9E3779B97F4A7C15ull) >> 20) & mask_;
+  }
+  void grow() {
+    const std::size_t n = std::max<std::size_t>(1024, 2 * slots_.size());
+    const std::vector<std::uint64_t> old = keys_;
+    slots_.assign(n, 0);
+    slot_stamp_.assign(n, 0u);
+    mask_ = n - 1;
+    stamp_ = 1;
+    keys_.clear();
+    keys_.reserve(n / 2);
+    for (std::uint64_t k : old) insert(k);
+  }
+  std::vector<std::uint64_t> slots_;
+  std::vector<std::uint32_t> slot_stamp_;
+  std::vector<std::uint64_t> keys_;
+  std::size_t mask_ = 0;
+  std::uint32_t stamp_ = 1;
+};
+
+std::uint64_t pack(const octomap::OcTreeKey& k) noexcept {
+  return std::uint64_t{k[0]} | (std::uint64_t{k[1]} << 16) | (std::uint64_t{k[2]} << 32);
+}
+octomap::OcTreeKey unpack(std::uint64_t k) noexcept {
+  return octomap::OcTreeKey(static_cast<octomap::key_type>(k & 0xFFFF), static_cast<octomap::key_type>((k >> 16) & 0xFFFF),
+                            static_cast<octomap::key_type>((k >> 32) & 0xFFFF));
+}
+
+octomap::point3d to_point3d(const Eigen::Vector3d& v) noexcept {
+  return octomap::point3d(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
+}
+
+constexpr int kDepth = 16;                    // octomap's fixed tree depth
+constexpr std::int64_t kCenterKey = 1 << 15;  // key of the voxel whose lower corner is 0
+
+// Depth-first walk over the occupied voxels whose cube meets the ball (q, radius). Inner
+// node occupancy is the maximum of the children's (the map updates with lazy_eval off),
+// so a node that is not occupied has no occupied voxel under it. `radius` may shrink
+// while walking (branch and bound). Pruned leaves are expanded into their voxels.
+template <class Visit>
+class OccupiedWalker {
+ public:
+  OccupiedWalker(const octomap::OcTree& tree, const Eigen::Vector3d& q, double& radius, Visit& visit)
+      : tree_(tree), res_(tree.getResolution()), q_(q), radius_(radius), visit_(visit) {}
+
+  void run() {
+    const octomap::OcTreeNode* root = tree_.getRoot();
+    if (root) recurse(root, 0, 0, 0, std::int64_t{1} << kDepth);
+  }
+
+ private:
+  // Squared distance from q to the key box [b, b + size) in each axis.
+  double box_distance2(std::int64_t bx, std::int64_t by, std::int64_t bz, std::int64_t size) const {
+    const std::int64_t b[3] = {bx, by, bz};
+    double d2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double lo = static_cast<double>(b[k] - kCenterKey) * res_;
+      const double hi = lo + static_cast<double>(size) * res_;
+      const double e = q_[k] < lo ? lo - q_[k] : (q_[k] > hi ? q_[k] - hi : 0.0);
+      d2 += e * e;
+    }
+    return d2;
+  }
+
+  void recurse(const octomap::OcTreeNode* node, std::int64_t bx, std::int64_t by, std::int64_t bz, std::int64_t size) {
+    if (!tree_.isNodeOccupied(node)) return;
+    if (box_distance2(bx, by, bz, size) > radius_ * radius_) return;
+    if (!tree_.nodeHasChildren(node)) {
+      if (size == 1) {
+        visit_(center(bx, by, bz));
+        return;
+      }
+      // A pruned block of identical occupied voxels: visit those near the ball only.
+      std::int64_t lo[3], hi[3];
+      const std::int64_t b[3] = {bx, by, bz};
+      const bool bounded = radius_ < 1e6;  // an unbounded walk (counting) takes the whole block
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = b[k];
+        hi[k] = b[k] + size - 1;
+        if (bounded) {
+          lo[k] = std::max(lo[k], static_cast<std::int64_t>(std::floor((q_[k] - radius_) / res_)) + kCenterKey);
+          hi[k] = std::min(hi[k], static_cast<std::int64_t>(std::floor((q_[k] + radius_) / res_)) + kCenterKey);
+        }
+      }
+      for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+        for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+          for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+            if (!bounded || box_distance2(x, y, z, 1) <= radius_ * radius_) visit_(center(x, y, z));
+      return;
+    }
+    const std::int64_t half = size / 2;
+    for (unsigned i = 0; i < 8; ++i) {
+      if (!tree_.nodeChildExists(node, i)) continue;
+      // octomap's child index: bit 0 is x, bit 1 is y, bit 2 is z.
+      recurse(tree_.getNodeChild(node, i), bx + ((i & 1u) ? half : 0), by + ((i & 2u) ? half : 0),
+              bz + ((i & 4u) ? half : 0), half);
+    }
+  }
+
+  Eigen::Vector3d center(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return Eigen::Vector3d(static_cast<double>(x - kCenterKey) + 0.5, static_cast<double>(y - kCenterKey) + 0.5,
+                           static_cast<double>(z - kCenterKey) + 0.5) *
+           res_;
+  }
+
+  const octomap::OcTree& tree_;
+  const double res_;
+  const Eigen::Vector3d q_;
+  double& radius_;
+  Visit& visit_;
+};
+
+template <class Visit>
+void walk_occupied(const octomap::OcTree& tree, const Eigen::Vector3d& q, double& radius, Visit visit) {
+  OccupiedWalker<Visit>(tree, q, radius, visit).run();
+}
+
+}  // namespace
+
+struct OccupancyMap::Impl {
+  OccupancyMapParams params;
+  std::shared_ptr<octomap::OcTree> tree;  // shared with fcl::OcTree
+  FlatKeySet hits, frees;
+  octomap::KeyRay ray;
+  std::size_t scans = 0;
+
+  void configure() {
+    tree->setProbHit(params.prob_hit);
+    tree->setProbMiss(params.prob_miss);
+    tree->setClampingThresMin(params.clamp_min);
+    tree->setClampingThresMax(params.clamp_max);
+    tree->setOccupancyThres(params.occupancy_threshold);
+  }
+
+  void add_ray(const Eigen::Vector3d& o, const Eigen::Vector3d& end) {
+    if (!tree->computeRayKeys(to_point3d(o), to_point3d(end), ray)) return;  // leaves the map
+    for (const auto& k : ray) frees.insert(pack(k));
+  }
+};
+
+OccupancyMap::OccupancyMap(const OccupancyMapParams& params) : impl_(std::make_unique<Impl>()) {
+  validate(params);
+  impl_->params = params;
+  impl_->tree = std::make_shared<octomap::OcTree>(params.resolution_m);
+  impl_->configure();
+}
+
+OccupancyMap::~OccupancyMap() = default;
+OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
+OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
+
+const OccupancyMapParams& OccupancyMap::params() const noexcept { return impl_->params; }
+std::size_t OccupancyMap::scans_inserted() const noexcept { return impl_->scans; }
+
+void OccupancyMap::clear() noexcept {
+  impl_->tree->clear();
+  impl_->scans = 0;
+}
+
+void OccupancyMap::insert_scan(const sensors::Scan& scan) noexcept {
+  Impl& m = *impl_;
+  const OccupancyMapParams& p = m.params;
+  const std::size_t index = m.scans++;
+  const Eigen::Vector3d& o = scan.origin_world_m;
+  if (!o.allFinite()) return;
+  const bool clearing = p.clear_every_n_scans > 0 && p.clear_range_m > 0.0 && index % p.clear_every_n_scans == 0;
+  m.hits.clear();
+  m.frees.clear();
+  const std::size_t n = std::min({scan.is_return.size(), scan.range_m.size(), scan.point_world_m.size(),
+                                  scan.direction_world.size()});
+  octomap::OcTreeKey key;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d& d = scan.direction_world[i];
+    if (!scan.is_return[i]) {
+      if (clearing && p.clear_along_no_returns && d.allFinite()) m.add_ray(o, o + p.clear_range_m * d);
+      continue;
+    }
+    const double r = scan.range_m[i];
+    const Eigen::Vector3d& pt = scan.point_world_m[i];
+    if (!std::isfinite(r) || !pt.allFinite()) continue;
+    const bool ground = p.reject_ground && pt.z() > -p.ground_clearance_m;
+    if (!ground && r <= p.insert_max_range_m && m.tree->coordToKeyChecked(to_point3d(pt), key)) m.hits.insert(pack(key));
+    if (clearing) {
+      const double t = std::min(p.clear_range_m, r - p.clear_stop_short_m);
+      if (t > 0.0) m.add_ray(o, o + t * d);
+    }
+  }
+  // Free first, then occupied, and never free what this scan hit (as octomap does).
+  for (std::uint64_t k : m.frees.keys())
+    if (!m.hits.contains(k)) m.tree->updateNode(unpack(k), false, false);
+  for (std::uint64_t k : m.hits.keys()) m.tree->updateNode(unpack(k), true, false);
+}
+
+std::size_t OccupancyMap::occupied_within(const Eigen::Vector3d& q, double radius_m,
+                                          std::vector<Eigen::Vector3d>& centers) const noexcept {
+  centers.clear();
+  if (!q.allFinite() || !(radius_m >= 0.0) || !std::isfinite(radius_m)) return 0;
+  double r = radius_m;
+  const double r2 = radius_m * radius_m;
+  walk_occupied(*impl_->tree, q, r, [&](const Eigen::Vector3d& c) {
+    if ((c - q).squaredNorm() <= r2) centers.push_back(c);
+  });
+  return centers.size();
+}
+
+NearestOccupied OccupancyMap::nearest_occupied(const Eigen::Vector3d& q, double search_radius_m) const noexcept {
+  NearestOccupied best;
+  best.distance_m = std::isfinite(search_radius_m) && search_radius_m > 0.0 ? search_radius_m : 0.0;
+  if (!q.allFinite() || !(search_radius_m > 0.0) || !std::isfinite(search_radius_m)) return best;
+  const double h = 0.5 * impl_->params.resolution_m;
+  double r = search_radius_m;
+  walk_occupied(*impl_->tree, q, r, [&](const Eigen::Vector3d& c) {
+    const Eigen::Vector3d on_cube = q.cwiseMax((c.array() - h).matrix()).cwiseMin((c.array() + h).matrix());
+    const double d = (on_cube - q).norm();
+    if (d <= r && (!best.found || d < best.distance_m)) {
+      best = NearestOccupied{true, d, on_cube, c};
+      r = d;  // only closer voxels are of interest from now on
+    }
+  });
+  return best;
+}
+
+Clearance OccupancyMap::fcl_clearance(const Eigen::Vector3d& q, double radius_m) const noexcept {
+  Clearance out;
+  out.distance_m = std::numeric_limits<double>::max();
+  const octomap::OcTree& tree = *impl_->tree;
+  // FCL walks from the root and does not guard against an empty tree.
+  if (!q.allFinite() || !(radius_m >= 0.0) || !tree.getRoot() || !tree.isNodeOccupied(tree.getRoot())) return out;
+  try {
+    auto octree = std::make_shared<fcl::OcTree<double>>(std::shared_ptr<const octomap::OcTree>(impl_->tree));
+    auto sphere = std::make_shared<fcl::Sphere<double>>(radius_m);
+    fcl::CollisionObject<double> map_object(octree);  // identity pose: voxels in the world frame
+    fcl::Transform3<double> tf = fcl::Transform3<double>::Identity();
+    tf.translation() = q;
+    fcl::CollisionObject<double> sphere_object(sphere, tf);
+    fcl::DistanceRequest<double> request;
+    request.enable_nearest_points = true;
+    request.gjk_solver_type = fcl::GST_INDEP;  // exact sphere-box distance
+    fcl::DistanceResult<double> result;
+    fcl::distance(&sphere_object, &map_object, request, result);
+    if (result.min_distance == std::numeric_limits<double>::max()) return out;
+    out.found = true;
+    // FCL reports -1 for a sphere overlapping a voxel.
+    out.collision = result.min_distance <= 0.0;
+    out.distance_m = std::max(0.0, result.min_distance);
+    // The octree is always object 1 of the result, whatever the argument order; its voxel
+    // boxes are posed in the world frame, so its nearest point is a world point.
+    const int k = result.o1 == octree.get() ? 0 : 1;
+    out.nearest_map_point_m = result.nearest_points[k];
+  } catch (...) {
+    // Never throw from a query: report "no information" instead.
+    out = Clearance{};
+    out.distance_m = std::numeric_limits<double>::max();
+  }
+  return out;
+}
+
+VoxelState OccupancyMap::state(const Eigen::Vector3d& p) const noexcept {
+  if (!p.allFinite()) return VoxelState::kUnknown;
+  const octomap::OcTreeNode* node = impl_->tree->search(p.x(), p.y(), p.z());
+  if (!node) return VoxelState::kUnknown;
+  return impl_->tree->isNodeOccupied(node) ? VoxelState::kOccupied : VoxelState::kFree;
+}
+
+std::size_t OccupancyMap::occupied_voxels() const noexcept {
+  std::size_t n = 0;
+  double r = std::numeric_limits<double>::infinity();
+  walk_occupied(*impl_->tree, Eigen::Vector3d::Zero(), r, [&](const Eigen::Vector3d&) { ++n; });
+  return n;
+}
+
+void OccupancyMap::occupied_voxel_centers(std::vector<Eigen::Vector3d>& centers) const noexcept {
+  centers.clear();
+  double r = std::numeric_limits<double>::infinity();
+  walk_occupied(*impl_->tree, Eigen::Vector3d::Zero(), r, [&](const Eigen::Vector3d& c) { centers.push_back(c); });
+}
+
+Eigen::Vector3d OccupancyMap::voxel_center(const Eigen::Vector3d& p) const noexcept {
+  const double res = impl_->params.resolution_m;
+  return ((p.array() / res).floor() + 0.5).matrix() * res;
+}
+
+}  // namespace geoflight::mapping
