@@ -1,0 +1,104 @@
+#pragma once
+// Online mass estimate from the estimated external force (paper eq. 27):
+//   m_real = m + f_ez / g.
+// Sign (NED, z down): with the model m dv/dt = m g e3 - u_T R e3 + f_e built on the nominal
+// m, a heavier true vehicle m' in hover needs u_T = m' g, so the estimator sees
+// f_e = m dv/dt - m g e3 + u_T R e3 = (m' - m) g e3: f_ez > 0 for a heavier vehicle.
+// Eq. (27) assumes the vertical acceleration averages to zero (hover or steady flight);
+// during manoeuvres f_ez also contains (m' - m)(-a_z), which is why the value is only
+// reported once it has settled.
+//
+// Settling: time is cut into windows of window_s; a window whose samples all lie within
+// tolerance_kg of each other makes the estimate "converged" and reports the window's mean.
+// A later window that spreads more clears converged() until the value settles again.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace geoflight::estimation {
+
+struct MassEstimatorParams {
+  double nominal_mass_kg = 0.0;  ///< m, the mass the estimator and controller assume (kg)
+  double gravity_mps2 = 9.81;    ///< g (m/s^2)
+  double window_s = 1.0;         ///< settling window length (s)
+  double tolerance_kg = 1e-3;    ///< max spread of eq. (27) within a window to call it settled
+
+  std::string validation_error() const {
+    if (!(std::isfinite(nominal_mass_kg) && nominal_mass_kg > 0.0)) {
+      return "nominal_mass_kg must be finite and > 0";
+    }
+    if (!(std::isfinite(gravity_mps2) && gravity_mps2 > 0.0)) {
+      return "gravity_mps2 must be finite and > 0";
+    }
+    if (!(std::isfinite(window_s) && window_s > 0.0)) return "window_s must be finite and > 0";
+    if (!(std::isfinite(tolerance_kg) && tolerance_kg > 0.0)) {
+      return "tolerance_kg must be finite and > 0";
+    }
+    return {};
+  }
+  bool valid() const { return validation_error().empty(); }
+};
+
+class MassEstimator {
+ public:
+  explicit MassEstimator(const MassEstimatorParams& params) : p_(params) {
+    const std::string error = params.validation_error();
+    if (!error.empty()) throw std::invalid_argument("MassEstimatorParams: " + error);
+    reset();
+  }
+
+  void reset() noexcept {
+    raw_kg_ = p_.nominal_mass_kg;
+    estimate_kg_ = p_.nominal_mass_kg;
+    converged_ = false;
+    ever_converged_ = false;
+    start_window();
+  }
+
+  /// Feed the estimated external force (world NED, N) of a step of dt_s seconds.
+  /// Non-finite samples are ignored.
+  void update(const Eigen::Vector3d& f_e_hat_world_N, double dt_s) noexcept {
+    if (!(f_e_hat_world_N.allFinite() && std::isfinite(dt_s) && dt_s > 0.0)) return;
+    raw_kg_ = p_.nominal_mass_kg + f_e_hat_world_N.z() / p_.gravity_mps2;  // eq. (27)
+    window_min_ = std::min(window_min_, raw_kg_);
+    window_max_ = std::max(window_max_, raw_kg_);
+    window_sum_ += raw_kg_ * dt_s;
+    window_time_ += dt_s;
+    if (window_time_ >= p_.window_s) {
+      converged_ = window_max_ - window_min_ <= p_.tolerance_kg;
+      if (converged_) {
+        estimate_kg_ = window_sum_ / window_time_;
+        ever_converged_ = true;
+      }
+      start_window();
+    }
+  }
+
+  /// The last settled value (kg); the nominal mass until the first window settles.
+  double mass_kg() const noexcept { return estimate_kg_; }
+  /// Eq. (27) on the latest sample, unfiltered by the settling test (kg).
+  double raw_mass_kg() const noexcept { return raw_kg_; }
+  /// True when the last complete window met the settling criterion.
+  bool converged() const noexcept { return converged_; }
+  /// True once any window has settled (mass_kg() is then an estimate, not the nominal).
+  bool has_estimate() const noexcept { return ever_converged_; }
+
+ private:
+  void start_window() noexcept {
+    window_min_ = std::numeric_limits<double>::infinity();
+    window_max_ = -std::numeric_limits<double>::infinity();
+    window_sum_ = 0.0;
+    window_time_ = 0.0;
+  }
+
+  MassEstimatorParams p_;
+  double raw_kg_ = 0.0, estimate_kg_ = 0.0;
+  bool converged_ = false, ever_converged_ = false;
+  double window_min_ = 0.0, window_max_ = 0.0, window_sum_ = 0.0, window_time_ = 0.0;
+};
+
+}  // namespace geoflight::estimation

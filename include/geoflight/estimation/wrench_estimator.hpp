@@ -1,0 +1,297 @@
+#pragma once
+// r-order momentum-based estimator of the external wrench w_e = [f_e; tau_e] (paper eqs.
+// 23-26), written on the coordinate-free momentum q = [m v; I_b omega] instead of the
+// paper's Euler-angle form (its C, Q of eq. 24 are singular at 90 deg pitch).
+// Derivation, units and the discretisation are in docs/estimator.md.
+//
+//   dq/dt = beta + w_e,  beta = [m g e3 - u_T R e3 ; -omega x I_b omega + tau]   (eq. 5)
+//   gamma_1 = K_1 (q - q(0) - int (beta + w_hat) dt)                              (eq. 24)
+//   gamma_i = K_i int (-w_hat + gamma_{i-1}) dt,  i = 2..r,  w_hat = gamma_r      (eq. 23)
+//
+// so w_hat = G(s) w_e with G(s) = c_0 / (s^r + ... + c_0), c_j = prod_{i>j} K_i (25-26).
+// Each step advances the chain by the exact discretisation of that linear system for a
+// wrench held constant over the step (zero-order hold), driven by the step's momentum
+// balance; the discrete response therefore samples the continuous G(s).
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "geoflight/estimation/butterworth.hpp"
+
+namespace geoflight::estimation {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+/// Configuration, validated once by the estimator's constructor.
+struct WrenchEstimatorParams {
+  double mass_kg = 0.0;                                    ///< nominal m (kg)
+  Eigen::Matrix3d inertia_kgm2 = Eigen::Matrix3d::Zero();  ///< I_b, body frame (kg m^2)
+  double gravity_mps2 = 9.81;                              ///< g (m/s^2), along +z (NED)
+  int order = 1;                                           ///< r, 1..kMaxEstimatorOrder
+  /// > 0: Butterworth gains of this cut-off (rad/s, eqs. 25-26). 0: use `gains` instead.
+  double cutoff_radps = 0.0;
+  /// Explicit K_1..K_r (1/s) at index 0..r-1, used only when cutoff_radps == 0; they must
+  /// make the polynomial of eq. (26) Hurwitz.
+  EstimatorGains gains{};
+  /// Optional sample time (s) to discretise for at construction; 0 = on the first step.
+  double nominal_dt_s = 0.0;
+
+  /// Empty when valid, otherwise what is wrong.
+  std::string validation_error() const {
+    if (!(std::isfinite(mass_kg) && mass_kg > 0.0)) return "mass_kg must be finite and > 0";
+    if (!inertia_kgm2.allFinite()) return "inertia_kgm2 must be finite";
+    if ((inertia_kgm2 - inertia_kgm2.transpose()).norm() > 1e-9 * inertia_kgm2.norm()) {
+      return "inertia_kgm2 must be symmetric";
+    }
+    if (Eigen::LLT<Eigen::Matrix3d>(inertia_kgm2).info() != Eigen::Success) {
+      return "inertia_kgm2 must be positive definite";
+    }
+    if (!(std::isfinite(gravity_mps2) && gravity_mps2 > 0.0)) {
+      return "gravity_mps2 must be finite and > 0";
+    }
+    if (order < 1 || order > kMaxEstimatorOrder) {
+      return "order must be in [1, " + std::to_string(kMaxEstimatorOrder) + "]";
+    }
+    if (!(std::isfinite(nominal_dt_s) && nominal_dt_s >= 0.0)) {
+      return "nominal_dt_s must be finite and >= 0";
+    }
+    if (!std::isfinite(cutoff_radps) || cutoff_radps < 0.0) {
+      return "cutoff_radps must be finite and >= 0";
+    }
+    bool any_gain = false;
+    for (int i = 0; i < kMaxEstimatorOrder; ++i) any_gain = any_gain || gains[i] != 0.0;
+    if (cutoff_radps > 0.0) {
+      if (any_gain) return "give either cutoff_radps or gains, not both";
+      return {};
+    }
+    for (int i = 0; i < order; ++i) {
+      if (!(std::isfinite(gains[i]) && gains[i] > 0.0)) {
+        return "gains K_1..K_r must be finite and > 0 (or set cutoff_radps)";
+      }
+    }
+    for (int i = order; i < kMaxEstimatorOrder; ++i) {
+      if (gains[i] != 0.0) return "gains beyond K_r must be zero";
+    }
+    if (!is_hurwitz(order, coefficients_from_gains(order, gains))) {
+      return "gains give an unstable estimator (eq. 26 denominator not Hurwitz)";
+    }
+    return {};
+  }
+  bool valid() const { return validation_error().empty(); }
+};
+
+/// One sample: the measured state at the end of the step and the command applied over it.
+struct WrenchEstimatorInput {
+  Eigen::Vector3d velocity_world_mps = Eigen::Vector3d::Zero();  ///< v, world NED
+  Eigen::Vector3d omega_body_radps = Eigen::Vector3d::Zero();    ///< omega, body FRD
+  Eigen::Matrix3d R_body_to_world = Eigen::Matrix3d::Identity();  ///< R
+  /// u_T (N) and tau (N m, body): the command held over the step that ends at this
+  /// sample (zero-order hold), i.e. the one computed in the previous control cycle.
+  double thrust_N = 0.0;
+  Eigen::Vector3d torque_body_Nm = Eigen::Vector3d::Zero();
+};
+
+enum class EstimatorStatus : std::uint8_t {
+  kNotStarted,     ///< no sample yet: the next valid one anchors q(0)
+  kOk,             ///< last sample accepted
+  kInputRejected,  ///< last sample had a non-finite value or dt <= 0: estimate held
+  kResultRejected  ///< last update would have been non-finite (overflow): estimate held
+};
+
+namespace detail {
+/// exp(M) by scaling and squaring of a degree-16 Taylor series. Fixed size, no heap; the
+/// scaled norm is <= 1/4, where the truncation error is below 1e-26.
+template <int N>
+Eigen::Matrix<double, N, N> expm(const Eigen::Matrix<double, N, N>& M) noexcept {
+  using Mat = Eigen::Matrix<double, N, N>;
+  const double norm = M.cwiseAbs().rowwise().sum().maxCoeff();
+  int squarings = 0;
+  if (norm > 0.25) squarings = static_cast<int>(std::ceil(std::log2(norm / 0.25)));
+  const Mat A = M / std::ldexp(1.0, squarings);
+  Mat E = Mat::Identity();
+  for (int k = 16; k >= 1; --k) E = Mat::Identity() + (A * E) / static_cast<double>(k);
+  for (int i = 0; i < squarings; ++i) E = (E * E).eval();
+  return E;
+}
+}  // namespace detail
+
+class WrenchEstimator {
+ public:
+  explicit WrenchEstimator(const WrenchEstimatorParams& params) : p_(params) {
+    const std::string error = params.validation_error();
+    if (!error.empty()) throw std::invalid_argument("WrenchEstimatorParams: " + error);
+    r_ = params.order;
+    K_ = params.cutoff_radps > 0.0 ? butterworth_gains(r_, params.cutoff_radps) : params.gains;
+    // Continuous chain x' = A x + B w_e, x = [gamma_1 .. gamma_r] (one column per channel):
+    //   gamma_1' = K_1 (w_e - gamma_r),  gamma_i' = K_i (gamma_{i-1} - gamma_r).
+    A_.setZero();
+    B_.setZero();
+    A_(0, r_ - 1) -= K_[0];
+    B_(0) = K_[0];
+    for (int i = 1; i < r_; ++i) {
+      A_(i, i - 1) += K_[i];
+      A_(i, r_ - 1) -= K_[i];
+    }
+    if (params.nominal_dt_s > 0.0) discretise(params.nominal_dt_s);
+    clear_chain();
+  }
+
+  /// Start from a measured state: q(0) = [m v; I_b omega], estimate zero. The attitude of
+  /// this instant is taken from the next sample.
+  void reset(const Eigen::Vector3d& v_world_mps, const Eigen::Vector3d& omega_body_radps) noexcept {
+    reset(v_world_mps, omega_body_radps, Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  }
+  /// As above, with the attitude R at that instant too.
+  void reset(const Eigen::Vector3d& v_world_mps, const Eigen::Vector3d& omega_body_radps,
+             const Eigen::Matrix3d& R_body_to_world) noexcept {
+    clear_chain();
+    if (!(v_world_mps.allFinite() && omega_body_radps.allFinite())) {
+      anchored_ = false;  // nothing usable: anchor on the next valid sample instead
+      return;
+    }
+    q_prev_ = momentum(v_world_mps, omega_body_radps);
+    gyro_prev_ = gyroscopic(omega_body_radps);
+    have_Re3_prev_ = R_body_to_world.allFinite();
+    if (have_Re3_prev_) Re3_prev_ = R_body_to_world.col(2);
+    anchored_ = true;
+    status_ = EstimatorStatus::kOk;
+  }
+
+  /// One estimator step of length dt_s (s). Returns the new estimate; on a rejected sample
+  /// the previous estimate is kept, status() says why, and the next valid sample re-anchors.
+  void update(const WrenchEstimatorInput& in, double dt_s) noexcept {
+    if (!(std::isfinite(dt_s) && dt_s > 0.0 && in.velocity_world_mps.allFinite() &&
+          in.omega_body_radps.allFinite() && in.R_body_to_world.allFinite() &&
+          std::isfinite(in.thrust_N) && in.torque_body_Nm.allFinite())) {
+      reject(EstimatorStatus::kInputRejected);
+      return;
+    }
+    const Vector6d q = momentum(in.velocity_world_mps, in.omega_body_radps);
+    const Eigen::Vector3d Re3 = in.R_body_to_world.col(2);
+    const Eigen::Vector3d gyro = gyroscopic(in.omega_body_radps);
+    if (!anchored_) {  // first sample (or first after a rejection): it defines q(0)
+      anchor(q, Re3, gyro);
+      return;
+    }
+    if (!have_Re3_prev_) Re3_prev_ = Re3;
+    if (dt_s != dt_cached_) discretise(dt_s);
+
+    // Mean external wrench over the step: (q_k - q_{k-1} - int beta dt) / dt. Gravity and
+    // the held u_T, tau integrate exactly; R e3 and -omega x I_b omega by the trapezoid rule.
+    Vector6d w_bar;
+    w_bar.head<3>() = (q.head<3>() - q_prev_.head<3>()) / dt_s -
+                      (p_.mass_kg * p_.gravity_mps2 * Eigen::Vector3d::UnitZ() -
+                       (0.5 * in.thrust_N) * (Re3 + Re3_prev_));
+    w_bar.tail<3>() = (q.tail<3>() - q_prev_.tail<3>()) / dt_s -
+                      (0.5 * (gyro + gyro_prev_) + in.torque_body_Nm);
+
+    // gamma <- Ad gamma + Bd w_bar (exact ZOH discretisation of eqs. 23-24).
+    std::array<Vector6d, kMaxEstimatorOrder> next;
+    double checksum = 0.0;
+    for (int i = 0; i < r_; ++i) {
+      next[i] = Bd_(i) * w_bar;
+      for (int j = 0; j < r_; ++j) next[i] += Ad_(i, j) * gamma_[j];
+      checksum += next[i].sum();
+    }
+    if (!std::isfinite(checksum)) {  // finite but absurd inputs overflowed
+      reject(EstimatorStatus::kResultRejected);
+      return;
+    }
+    for (int i = 0; i < r_; ++i) gamma_[i] = next[i];
+    q_prev_ = q;
+    Re3_prev_ = Re3;
+    have_Re3_prev_ = true;
+    gyro_prev_ = gyro;
+    status_ = EstimatorStatus::kOk;
+  }
+
+  /// Convenience: update and return the estimate.
+  const Vector6d& step(const WrenchEstimatorInput& in, double dt_s) noexcept {
+    update(in, dt_s);
+    return wrench();
+  }
+
+  /// w_hat = gamma_r = [f_e_hat (world, N); tau_e_hat (body, N m)].
+  const Vector6d& wrench() const noexcept { return gamma_[r_ - 1]; }
+  Eigen::Vector3d force_world_N() const noexcept { return gamma_[r_ - 1].head<3>(); }
+  Eigen::Vector3d torque_body_Nm() const noexcept { return gamma_[r_ - 1].tail<3>(); }
+  /// gamma_i, i = 1..r (internal states of eq. 23, unit of a wrench).
+  const Vector6d& gamma(int i) const noexcept { return gamma_[i - 1]; }
+
+  EstimatorStatus status() const noexcept { return status_; }
+  /// Samples rejected since construction (input or result), for health monitoring.
+  std::uint64_t rejected_samples() const noexcept { return rejected_; }
+  int order() const noexcept { return r_; }
+  const EstimatorGains& gains() const noexcept { return K_; }
+  const WrenchEstimatorParams& params() const noexcept { return p_; }
+
+ private:
+  static constexpr int kN = kMaxEstimatorOrder;
+  using ChainMatrix = Eigen::Matrix<double, kN, kN>;
+  using ChainVector = Eigen::Matrix<double, kN, 1>;
+
+  Vector6d momentum(const Eigen::Vector3d& v, const Eigen::Vector3d& omega) const noexcept {
+    Vector6d q;
+    q.head<3>() = p_.mass_kg * v;
+    q.tail<3>() = p_.inertia_kgm2 * omega;
+    return q;
+  }
+  Eigen::Vector3d gyroscopic(const Eigen::Vector3d& omega) const noexcept {
+    return -omega.cross(p_.inertia_kgm2 * omega);
+  }
+  void anchor(const Vector6d& q, const Eigen::Vector3d& Re3, const Eigen::Vector3d& gyro) noexcept {
+    q_prev_ = q;
+    Re3_prev_ = Re3;
+    gyro_prev_ = gyro;
+    have_Re3_prev_ = true;
+    anchored_ = true;
+    status_ = EstimatorStatus::kOk;
+  }
+  void reject(EstimatorStatus why) noexcept {
+    status_ = why;
+    ++rejected_;
+    anchored_ = false;  // the momentum balance across the gap is unknown: restart it
+  }
+  void clear_chain() noexcept {
+    for (auto& g : gamma_) g.setZero();
+    anchored_ = false;
+    status_ = EstimatorStatus::kNotStarted;
+  }
+  /// Ad = exp(A dt), Bd = int_0^dt exp(A s) ds B, from one exponential of the augmented
+  /// matrix [[A, B], [0, 0]] dt. Only when dt changes; a fixed-rate loop pays it once.
+  void discretise(double dt) noexcept {
+    Eigen::Matrix<double, kN + 1, kN + 1> M = Eigen::Matrix<double, kN + 1, kN + 1>::Zero();
+    M.topLeftCorner(r_, r_) = A_.topLeftCorner(r_, r_) * dt;
+    M.block(0, r_, r_, 1) = B_.head(r_) * dt;
+    const Eigen::Matrix<double, kN + 1, kN + 1> E = detail::expm(M);
+    Ad_.setZero();
+    Bd_.setZero();
+    Ad_.topLeftCorner(r_, r_) = E.topLeftCorner(r_, r_);
+    Bd_.head(r_) = E.block(0, r_, r_, 1);
+    dt_cached_ = dt;
+  }
+
+  WrenchEstimatorParams p_;
+  int r_ = 1;
+  EstimatorGains K_{};
+  ChainMatrix A_, Ad_;
+  ChainVector B_, Bd_;
+  double dt_cached_ = -1.0;
+  std::array<Vector6d, kN> gamma_;
+  Vector6d q_prev_ = Vector6d::Zero();
+  Eigen::Vector3d Re3_prev_ = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d gyro_prev_ = Eigen::Vector3d::Zero();
+  bool have_Re3_prev_ = false;
+  bool anchored_ = false;
+  EstimatorStatus status_ = EstimatorStatus::kNotStarted;
+  std::uint64_t rejected_ = 0;
+};
+
+}  // namespace geoflight::estimation

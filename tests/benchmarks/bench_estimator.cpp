@@ -1,0 +1,85 @@
+// One step of the r-order momentum wrench estimator (eqs. 23-26) for r = 1, 4, 6, 8.
+// Target: <= 100 ns for r = 4. Also counts heap allocations inside the step (must be 0).
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "geoflight/estimation/wrench_estimator.hpp"
+#include "geoflight/math/so3.hpp"
+
+// This program's own allocation counter: the step must not touch the heap.
+namespace {
+std::atomic<long> g_allocations{0};
+}
+// Replacing the global allocation functions counts every heap allocation of this program.
+// GCC cannot see that the replaced new and delete pair up (malloc/free), hence the pragma.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace ge = geoflight::estimation;
+
+static void BM_WrenchEstimatorStep(benchmark::State& state) {
+  ge::WrenchEstimatorParams p;
+  p.mass_kg = 1.52;
+  p.inertia_kgm2 = Eigen::Vector3d(0.0347563, 0.0458929, 0.0977).asDiagonal();
+  p.order = static_cast<int>(state.range(0));
+  p.cutoff_radps = 10.0;
+  p.nominal_dt_s = 1e-3;
+  ge::WrenchEstimator est(p);
+  // Two alternating, slightly different samples so that nothing is constant-folded.
+  ge::WrenchEstimatorInput in[2];
+  for (int i = 0; i < 2; ++i) {
+    in[i].velocity_world_mps = Eigen::Vector3d(0.1 * i, -0.2, 0.3);
+    in[i].omega_body_radps = Eigen::Vector3d(0.5, -0.3 * i, 1.2);
+    in[i].R_body_to_world = geoflight::math::rotation_from_euler(0.1, -0.05 * i, 0.3);
+    in[i].thrust_N = 14.9 + 0.01 * i;
+    in[i].torque_body_Nm = Eigen::Vector3d(0.01, 0.0, -0.002 * i);
+  }
+  est.update(in[1], 1e-3);
+  int k = 0;
+  const long before = g_allocations.load();
+  for (auto _ : state) {
+    est.update(in[k], 1e-3);
+    k ^= 1;
+    benchmark::DoNotOptimize(est.wrench().data());
+    benchmark::ClobberMemory();
+  }
+  const long allocations = g_allocations.load() - before;
+  state.counters["heap_allocs"] = static_cast<double>(allocations);
+  if (allocations != 0) state.SkipWithError("the estimator step allocated on the heap");
+  if (est.status() != ge::EstimatorStatus::kOk) state.SkipWithError("estimator rejected a sample");
+}
+BENCHMARK(BM_WrenchEstimatorStep)->Arg(1)->Arg(4)->Arg(6)->Arg(8);
+
+// The one-off cost paid when dt changes (or on the first step): the matrix exponential.
+static void BM_WrenchEstimatorRediscretise(benchmark::State& state) {
+  ge::WrenchEstimatorParams p;
+  p.mass_kg = 1.52;
+  p.inertia_kgm2 = Eigen::Vector3d(0.0347563, 0.0458929, 0.0977).asDiagonal();
+  p.order = static_cast<int>(state.range(0));
+  p.cutoff_radps = 10.0;
+  ge::WrenchEstimator est(p);
+  ge::WrenchEstimatorInput in;
+  in.thrust_N = 14.9;
+  est.update(in, 1e-3);
+  double dt[2] = {1e-3, 1.001e-3};
+  int k = 0;
+  for (auto _ : state) {
+    est.update(in, dt[k]);
+    k ^= 1;
+    benchmark::DoNotOptimize(est.wrench().data());
+  }
+}
+BENCHMARK(BM_WrenchEstimatorRediscretise)->Arg(4);
+
+BENCHMARK_MAIN();
