@@ -180,6 +180,17 @@ TEST(GeometryPrimitives, DistancesWithinReportsExactlyTheObstaclesInRange) {
   EXPECT_GT(total, 300u);  // the range test is not vacuous
 }
 
+TEST(GeometryPrimitives, BoxFromHalfExtentsAndYawPitchRoll) {
+  const Eigen::Matrix3d R = gw::rotation_from_yaw_pitch_roll(0.5 * 3.14159265358979323846, 0.0, 0.0);
+  EXPECT_LT((R * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 1e-15);  // yaw turns north to east
+  const gw::BoxSpec b = gw::BoxSpec::from_half_extents(Eigen::Vector3d(1.0, 0.0, -2.0), Eigen::Vector3d(2.0, 0.5, 1.0), R);
+  gw::ObstacleWorld world;
+  world.add(b);
+  // The box's long (local x) axis now points east: 2 m east of the centre is on the face.
+  EXPECT_NEAR(world.min_distance(Eigen::Vector3d(1.0, 3.0, -2.0), 0.0), 1.0, 1e-12);
+  EXPECT_NEAR(world.min_distance(Eigen::Vector3d(2.0, 0.0, -2.0), 0.0), 0.5, 1e-12);
+}
+
 TEST(GeometryPrimitives, InvalidSpecsThrowNamingTheProblem) {
   gw::ObstacleWorld world;
   try {

@@ -36,6 +36,11 @@ struct BoxSpec {
   Eigen::Vector3d center_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+
+  static BoxSpec from_half_extents(const Eigen::Vector3d& center_m, const Eigen::Vector3d& half_extents_m,
+                                   const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+    return BoxSpec{center_m, 2.0 * half_extents_m, R};
+  }
 };
 
 /// R = Rz(yaw) Ry(pitch) Rx(roll): the aerospace ZYX convention, angles in radians.
