@@ -1,0 +1,96 @@
+// uav_sim: fly a scenario file and write log.csv and summary.json.
+// Exit codes: 0 mission succeeded, 1 flight failed, 2 bad input.
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "geoflight/scenario/scenario.hpp"
+#include "geoflight/sim/runner.hpp"
+
+namespace {
+
+void write_file(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write " + p.string());
+}
+
+/// A progress bar with ETA on stderr, for runs longer than a second.
+struct Progress {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  bool shown = false;
+  void operator()(double f) {
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (el < 1.0 && !shown) return;
+    shown = true;
+    const int width = 30, filled = static_cast<int>(f * width);
+    const double eta = f > 0 ? el * (1.0 - f) / f : 0.0;
+    std::fprintf(stderr, "\r[%.*s%*s] %3.0f%%  ETA %5.1f s", filled, "==============================",
+                 width - filled, "", 100.0 * f, eta);
+    if (f >= 1.0) std::fprintf(stderr, "\n");
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"uav_sim: fly a geoflight scenario (NED frame) and write log.csv and summary.json"};
+  std::string scenario_arg, out_dir = "out";
+  std::vector<std::string> overrides;
+  double duration = -1.0;
+  bool quiet = false;
+  app.add_option("--scenario,-s", scenario_arg, "scenario file, or a bare name found in the data directory")->required();
+  app.add_option("--out,-o", out_dir, "output directory (created)")->capture_default_str();
+  app.add_option("--set", overrides, "override a scenario value: key.path=value (repeatable)");
+  app.add_option("--duration", duration, "simulated time in s (default: the scenario's)");
+  app.add_flag("--quiet,-q", quiet, "no progress bar and no summary on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  geoflight::scenario::Scenario sc;
+  try {
+    sc = geoflight::scenario::load_scenario(geoflight::scenario::resolve_scenario_path(scenario_arg), overrides);
+  } catch (const std::exception& e) {
+    std::cerr << "uav_sim: " << e.what() << "\n";
+    return 2;
+  }
+
+  geoflight::sim::RunOptions opts;
+  Progress progress;
+  if (!quiet) opts.progress = std::ref(progress);
+  opts.duration_s = duration;
+  geoflight::sim::RunResult r;
+  try {
+    r = geoflight::sim::run(sc, opts);
+  } catch (const std::exception& e) {  // set-up errors (meshes, planner parameters)
+    std::cerr << "uav_sim: " << sc.source_file << ": " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    std::filesystem::create_directories(out_dir);
+    write_file(std::filesystem::path(out_dir) / "log.csv", r.log.text());
+    write_file(std::filesystem::path(out_dir) / "summary.json", r.summary.to_json());
+  } catch (const std::exception& e) {
+    std::cerr << "uav_sim: " << e.what() << "\n";
+    return 2;
+  }
+  const auto& s = r.summary;
+  if (!quiet) {
+    std::fprintf(stderr,
+                 "%s: %s  goals %d/%d  final error %.4f m  max error %.4f m  collisions %d  "
+                 "min clearance %s  real-time factor %.0f\n",
+                 s.scenario.c_str(), s.status.c_str(), s.goals_reached, s.goals_total, s.final_position_error_m,
+                 s.max_position_error_m, s.collisions,
+                 s.min_clearance_m ? (std::to_string(*s.min_clearance_m) + " m").c_str() : "n/a", s.real_time_factor);
+  }
+  return s.success() ? 0 : 1;
+}

@@ -1,0 +1,91 @@
+#pragma once
+// A whole mission as read from a scenario file: the vehicle the controller believes in, the
+// plant the simulator flies, gains and rates, start state, the mission (timed waypoints or
+// APF goals), obstacles, disturbances, estimator and logging. Frame: NED throughout.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "geoflight/control/geometric_controller.hpp"
+#include "geoflight/model/quadrotor.hpp"
+#include "geoflight/planning/apf_planner.hpp"
+#include "geoflight/sim/disturbance.hpp"
+#include "geoflight/sim/quadrotor_sim.hpp"
+#include "geoflight/world/obstacle.hpp"
+
+namespace geoflight::scenario {
+
+/// A bad scenario file: the message names the file, line, column, key and what was expected.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class MissionKind {
+  kWaypoints,   ///< a minimum-jerk trajectory through the given timed waypoints
+  kApfOffline,  ///< the paper's VI-A chart: APF waypoints -> minimum-jerk trajectory
+  kApfDynamic,  ///< end of VI-A: the APF force is the desired velocity, stepped in the loop
+};
+
+struct TimedWaypoint {
+  double t_s = 0.0;
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  double yaw_rad = 0.0;
+};
+
+struct Mission {
+  MissionKind kind = MissionKind::kWaypoints;
+  std::vector<TimedWaypoint> waypoints;  ///< kWaypoints
+  std::vector<Eigen::Vector3d> goals;    ///< APF missions, in order
+  double goal_tolerance_m = 0.05;        ///< a goal is reached within this distance
+  double yaw_rad = 0.0;                  ///< desired heading of APF missions
+  planning::OfflinePlannerParams offline;  ///< kApfOffline
+  planning::DynamicApfParams dynamic;      ///< kApfDynamic
+  double planner_rate_hz = 100.0;          ///< kApfDynamic: how often the APF is stepped
+};
+
+struct EstimatorSettings {
+  bool enabled = false;
+  int order = 1;                 ///< r of eqs. (23)-(25)
+  double cutoff_radps = 8.0;     ///< Butterworth omega_c; the authors' K1 = 8
+  bool compensate = false;       ///< feed f_e_hat, tau_e_hat into the controller
+  bool adapt_mass = false;       ///< feed the converged eq. (27) mass into the controller
+};
+
+struct Scenario {
+  std::string name;
+  std::string source_file;
+  model::QuadrotorParams vehicle;  ///< what the controller is told
+  model::QuadrotorParams plant;    ///< what the simulator flies (e.g. a heavier true mass)
+  control::ControllerParams controller;
+  sim::SimParams sim;
+  double duration_s = 20.0;
+  sim::RigidBodyState start;
+  Mission mission;
+  sim::Disturbances disturbances;
+  std::vector<world::Obstacle> obstacles;
+  double vehicle_radius_m = 0.25;  ///< collision sphere
+  EstimatorSettings estimator;
+  double log_rate_hz = 100.0;
+  std::uint64_t seed = 1;
+};
+
+/// Reads and validates a scenario. `overrides` are "key.path=value" strings applied to the
+/// YAML tree before it is read (uav_sim --set). Throws ScenarioError.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Parses scenario text (for tests); `label` stands for the file name in messages.
+Scenario parse_scenario(const std::string& yaml_text, const std::string& label,
+                        const std::vector<std::string>& overrides = {});
+
+/// A bare file name (no '/') that does not exist here is looked up in the data directory of
+/// the source tree, then of the install. Returns the path to open.
+std::string resolve_scenario_path(const std::string& name_or_path);
+
+/// The data directory holding scenarios and meshes (source tree first, then install).
+std::string data_directory();
+
+}  // namespace geoflight::scenario

@@ -1,0 +1,59 @@
+#pragma once
+// The closed-loop runner: owns time and loop rates and wires one step in one direction,
+// reference -> controller -> allocation -> plant (-> estimator -> controller next cycle),
+// checks collisions against the true world, logs, and summarises the flight.
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "geoflight/io/csv_log.hpp"
+#include "geoflight/scenario/scenario.hpp"
+
+namespace geoflight::sim {
+
+/// summary.json. Keys are never renamed; optional ones are null when they do not apply.
+struct Summary {
+  std::string scenario;
+  std::string status = "timeout";  ///< success, collision, timeout, diverged or stuck
+  int goals_reached = 0;
+  int goals_total = 0;
+  int collisions = 0;
+  std::optional<double> min_clearance_m;  ///< null without obstacles
+  double final_position_error_m = 0.0;    ///< |p - last goal| at the end
+  double rms_position_error_m = 0.0;      ///< |p - p_d| over the run
+  double max_position_error_m = 0.0;
+  double steady_state_position_error_m = 0.0;  ///< RMS |p - p_d| over the last 2 s
+  double max_attitude_error_rad = 0.0;    ///< angle of R_d^T R
+  double max_thrust_N = 0.0;              ///< commanded u_T
+  double saturated_fraction = 0.0;        ///< control cycles with an allocation limit hit
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double real_time_factor = 0.0;
+  long long steps = 0;
+  std::optional<double> estimated_mass_kg;  ///< eq. (27), null without the estimator
+  double true_mass_kg = 0.0;
+  std::optional<double> max_repulsive_force;  ///< APF missions
+  std::optional<double> path_length_m;        ///< planned path (APF missions)
+  std::optional<double> time_to_goal_s;       ///< when the last goal was first reached
+  std::optional<double> max_desired_acceleration_mps2;  ///< peak |a_d| of the reference
+  double control_step_us = 0.0;               ///< mean wall time of controller + allocation
+
+  std::string to_json() const;
+  bool success() const { return status == "success"; }
+};
+
+struct RunOptions {
+  double duration_s = -1.0;  ///< < 0: the scenario's
+  /// Called now and then with the fraction done, for progress bars.
+  std::function<void(double fraction)> progress;
+};
+
+struct RunResult {
+  Summary summary;
+  io::CsvLog log{{}};
+};
+
+RunResult run(const scenario::Scenario& sc, const RunOptions& options = {});
+
+}  // namespace geoflight::sim

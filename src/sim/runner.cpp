@@ -1,0 +1,380 @@
+#include "geoflight/sim/runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "geoflight/control/geometric_controller.hpp"
+#include "geoflight/estimation/mass_estimator.hpp"
+#include "geoflight/estimation/wrench_estimator.hpp"
+#include "geoflight/math/so3.hpp"
+#include "geoflight/model/allocation.hpp"
+#include "geoflight/planning/apf_planner.hpp"
+#include "geoflight/sim/quadrotor_sim.hpp"
+#include "geoflight/trajectory/min_jerk.hpp"
+#include "geoflight/world/obstacle_world.hpp"
+
+namespace geoflight::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using scenario::MissionKind;
+
+int steps_per(double rate_hz, double dt_s) { return std::max(1, static_cast<int>(std::lround(1.0 / (rate_hz * dt_s)))); }
+
+std::vector<std::string> log_columns(bool estimator, bool apf) {
+  std::vector<std::string> c = {"t_s",      "p_x_m",     "p_y_m",     "p_z_m",     "v_x_mps",   "v_y_mps",
+                                "v_z_mps",  "q_w",       "q_x",       "q_y",       "q_z",       "w_x_radps",
+                                "w_y_radps", "w_z_radps", "pd_x_m",   "pd_y_m",    "pd_z_m",    "vd_x_mps",
+                                "vd_y_mps", "vd_z_mps",  "ad_x_mps2", "ad_y_mps2", "ad_z_mps2", "e_R_x",
+                                "e_R_y",    "e_R_z",     "u_T_N",     "tau_x_Nm",  "tau_y_Nm",  "tau_z_Nm",
+                                "rotor_1_radps", "rotor_2_radps", "rotor_3_radps", "rotor_4_radps",
+                                "e_p_x_m",  "e_p_y_m",   "e_p_z_m",   "yaw_d_rad", "controller_status"};
+  if (estimator) {
+    for (const char* n : {"f_e_hat_x_N", "f_e_hat_y_N", "f_e_hat_z_N", "tau_e_hat_x_Nm", "tau_e_hat_y_Nm",
+                          "tau_e_hat_z_Nm", "mass_hat_kg"})
+      c.push_back(n);
+  }
+  if (apf) {
+    for (const char* n : {"F_att_x", "F_att_y", "F_att_z", "F_rep_x", "F_rep_y", "F_rep_z", "F_tot_x", "F_tot_y",
+                          "F_tot_z", "clearance_m"})
+      c.push_back(n);
+  }
+  return c;
+}
+
+/// The planned reference of a mission: a trajectory (waypoints, offline APF) or the dynamic APF.
+struct ReferencePlan {
+  std::unique_ptr<trajectory::MinJerkTrajectory> trajectory;
+  std::unique_ptr<planning::DynamicApf> dynamic;
+  std::unique_ptr<world::WorldApfSource> source;
+  double max_repulsive = 0.0;
+  double path_length = 0.0;
+  bool planner_stuck = false;
+};
+
+}  // namespace
+
+RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
+  const auto wall_start = Clock::now();
+  const double dt = sc.sim.dt_s;
+  const double duration = options.duration_s > 0.0 ? options.duration_s : sc.duration_s;
+  const long long n_steps = static_cast<long long>(std::llround(duration / dt));
+  const int outer_every = steps_per(sc.controller.outer_rate_hz, dt);
+  const int inner_every = steps_per(sc.controller.inner_rate_hz, dt);
+  const int log_every = steps_per(sc.log_rate_hz, dt);
+  const bool apf_mission = sc.mission.kind != MissionKind::kWaypoints;
+
+  // ---- set-up (allocates; outside the loop) ----
+  world::ObstacleWorld world;
+  for (const world::Obstacle& o : sc.obstacles) world.add(o);
+  const bool has_obstacles = world.size() > 0;
+
+  ReferencePlan plan;
+  if (sc.mission.kind == MissionKind::kWaypoints) {
+    std::vector<double> t;
+    std::vector<Eigen::Vector3d> p;
+    std::vector<double> yaw;
+    for (const auto& w : sc.mission.waypoints) {
+      t.push_back(w.t_s);
+      p.push_back(w.position_m);
+      yaw.push_back(w.yaw_rad);
+    }
+    plan.trajectory = std::make_unique<trajectory::MinJerkTrajectory>(t, p, yaw);
+  } else {
+    plan.source = std::make_unique<world::WorldApfSource>(world, sc.mission.offline.apf.repulsive, sc.vehicle_radius_m);
+  }
+  if (sc.mission.kind == MissionKind::kApfOffline) {
+    // The paper's chart, goal after goal; the waypoints of all legs form one trajectory.
+    const planning::OfflineApfPlanner planner(sc.mission.offline);
+    std::vector<double> t;
+    std::vector<Eigen::Vector3d> p;
+    Eigen::Vector3d from = sc.start.p;
+    double t0 = 0.0;
+    for (const Eigen::Vector3d& goal : sc.mission.goals) {
+      const planning::OfflinePlan leg = planner.plan(from, goal, *plan.source);
+      plan.max_repulsive = std::max(plan.max_repulsive, leg.max_repulsive_force);
+      plan.path_length += leg.path_length_m;
+      if (leg.status != planning::ApfStatus::reached) plan.planner_stuck = true;
+      for (std::size_t k = t.empty() ? 0 : 1; k < leg.waypoints.size(); ++k) {
+        t.push_back(t0 + leg.waypoints[k].t_s);
+        p.push_back(leg.waypoints[k].q_m);
+      }
+      t0 = t.back();
+      from = p.back();
+      if (plan.planner_stuck) break;
+    }
+    if (t.size() < 2) {  // already at the goal: hold
+      t = {0.0, 1.0};
+      p = {sc.start.p, sc.start.p};
+    }
+    plan.trajectory = std::make_unique<trajectory::MinJerkTrajectory>(t, p, std::vector<double>(t.size(), sc.mission.yaw_rad));
+  }
+  if (sc.mission.kind == MissionKind::kApfDynamic) {
+    plan.dynamic = std::make_unique<planning::DynamicApf>(sc.mission.dynamic);
+    plan.dynamic->reset(sc.start.p, sc.mission.goals.front(), sc.mission.yaw_rad);
+  }
+  const int planner_every = steps_per(sc.mission.planner_rate_hz, dt);
+
+  control::GeometricController ctrl(sc.vehicle, sc.controller);
+  const model::Allocator alloc(sc.vehicle);
+  QuadrotorSim plant(sc.plant, sc.sim);
+  plant.reset(sc.start);
+
+  std::unique_ptr<estimation::WrenchEstimator> estimator;
+  std::unique_ptr<estimation::MassEstimator> mass;
+  if (sc.estimator.enabled) {
+    estimation::WrenchEstimatorParams ep;
+    ep.mass_kg = sc.vehicle.mass_kg;
+    ep.inertia_kgm2 = sc.vehicle.inertia_kgm2;
+    ep.gravity_mps2 = sc.vehicle.gravity_mps2;
+    ep.order = sc.estimator.order;
+    ep.cutoff_radps = sc.estimator.cutoff_radps;
+    ep.nominal_dt_s = dt * inner_every;
+    estimator = std::make_unique<estimation::WrenchEstimator>(ep);
+    estimator->reset(sc.start.v, sc.start.omega);
+    estimation::MassEstimatorParams mp;
+    mp.nominal_mass_kg = sc.vehicle.mass_kg;
+    mp.gravity_mps2 = sc.vehicle.gravity_mps2;
+    mass = std::make_unique<estimation::MassEstimator>(mp);
+  }
+
+  RunResult result;
+  result.log = io::CsvLog(log_columns(estimator != nullptr, apf_mission));
+  result.log.reserve_rows(static_cast<std::size_t>(n_steps / log_every + 2));
+  std::vector<double> row(result.log.columns().size());
+
+  Summary& s = result.summary;
+  s.scenario = sc.name;
+  s.goals_total = static_cast<int>(sc.mission.goals.size());
+  s.true_mass_kg = sc.plant.mass_kg;
+  double err_sq_sum = 0.0, tail_err_sq = 0.0;
+  long long err_samples = 0, tail_samples = 0, control_cycles = 0, saturated_cycles = 0;
+  const long long tail_from = n_steps - static_cast<long long>(std::llround(2.0 / dt));
+  double min_clearance = INFINITY, max_ad = 0.0;
+  double control_time_s = 0.0;
+  std::size_t goal_index = 0;
+  std::string end_status;
+
+  trajectory::FlatReference ref;
+  const auto disturbance = sc.disturbances;
+  model::AllocationResult cmd = alloc.allocate(model::Wrench{0.0, Eigen::Vector3d::Zero()});
+  planning::ApfForce last_force{};
+  double clearance = INFINITY;
+
+  const long long progress_every = std::max<long long>(1, n_steps / 100);
+  long long k = 0;
+  for (; k < n_steps; ++k) {
+    const double t = k * dt;
+    const RigidBodyState& x = plant.state();
+
+    // 1. Reference.
+    if (plan.trajectory) {
+      ref = plan.trajectory->evaluate(t);
+    } else if (k % planner_every == 0) {
+      const planning::DesiredState& d = plan.dynamic->step(plan.dynamic->state().p_d, planner_every * dt, *plan.source);
+      ref.p = d.p_d;
+      ref.v = d.v_d;
+      ref.a = d.a_d;
+      ref.j.setZero();
+      ref.s.setZero();
+      ref.yaw = d.yaw_rad;
+      ref.yaw_rate = d.yaw_rate_radps;
+      ref.yaw_acc = 0.0;
+      last_force = d.force;
+      plan.max_repulsive = std::max(plan.max_repulsive, d.force.repulsive.norm());
+      if (d.status == planning::ApfStatus::stuck) plan.planner_stuck = true;
+    }
+    max_ad = std::max(max_ad, ref.a.norm());
+
+    // 2. Controller and allocation at their rates.
+    if (k % inner_every == 0) {
+      const auto c0 = Clock::now();
+      if (k % outer_every == 0) ctrl.update_outer(x, ref);
+      const control::ControllerOutput& out = ctrl.update_inner(x);
+      cmd = alloc.allocate(out.wrench);
+      control_time_s += std::chrono::duration<double>(Clock::now() - c0).count();
+      ++control_cycles;
+      saturated_cycles += cmd.saturated();
+      s.max_thrust_N = std::max(s.max_thrust_N, out.wrench.u_T_N);
+    }
+
+    // 3. Plant.
+    plant.step(cmd.speed_radps, disturbance);
+    const RigidBodyState& xn = plant.state();
+
+    // 4. Estimator on the new measurement, with the wrench the rotors actually gave.
+    if (estimator && (k + 1) % inner_every == 0) {
+      estimation::WrenchEstimatorInput in;
+      in.velocity_world_mps = xn.v;
+      in.omega_body_radps = xn.omega;
+      in.R_body_to_world = xn.R;
+      const model::Wrench w = alloc.wrench_from_speeds(xn.rotor_speed_radps);
+      in.thrust_N = w.u_T_N;
+      in.torque_body_Nm = w.tau_Nm;
+      estimator->step(in, dt * inner_every);
+      mass->update(estimator->force_world_N(), dt * inner_every);
+      if (sc.estimator.compensate) ctrl.set_compensation(estimator->force_world_N(), estimator->torque_body_Nm());
+      if (sc.estimator.adapt_mass && mass->converged()) ctrl.set_mass(mass->mass_kg());
+    }
+
+    // 5. Monitoring: divergence, collisions, goals, errors.
+    if (!xn.all_finite() || xn.p.norm() > 1e5) {
+      end_status = "diverged";
+      ++k;
+      break;
+    }
+    if (has_obstacles) {
+      clearance = world.min_distance(xn.p, sc.vehicle_radius_m);
+      min_clearance = std::min(min_clearance, clearance);
+      if (clearance <= 0.0 || world.inside(xn.p)) {
+        ++s.collisions;
+        end_status = "collision";
+        ++k;
+        break;
+      }
+    }
+    if (goal_index < sc.mission.goals.size() &&
+        (xn.p - sc.mission.goals[goal_index]).norm() < sc.mission.goal_tolerance_m) {
+      ++goal_index;
+      s.goals_reached = static_cast<int>(goal_index);
+      if (goal_index == sc.mission.goals.size()) s.time_to_goal_s = t + dt;
+      else if (plan.dynamic) plan.dynamic->set_goal(sc.mission.goals[goal_index]);
+    }
+    const double e = (xn.p - ref.p).norm();
+    err_sq_sum += e * e;
+    ++err_samples;
+    if (k >= tail_from) {
+      tail_err_sq += e * e;
+      ++tail_samples;
+    }
+    s.max_position_error_m = std::max(s.max_position_error_m, e);
+    s.max_attitude_error_rad = std::max(s.max_attitude_error_rad, math::rotation_angle_between(ctrl.output().R_d, xn.R));
+
+    // 6. Log.
+    if ((k + 1) % log_every == 0) {
+      const control::ControllerOutput& o = ctrl.output();
+      const Eigen::Quaterniond q(xn.R);
+      std::size_t i = 0;
+      auto put = [&](double v) { row[i++] = v; };
+      auto put3 = [&](const Eigen::Vector3d& v) { put(v.x()); put(v.y()); put(v.z()); };
+      put(t + dt);
+      put3(xn.p);
+      put3(xn.v);
+      put(q.w()); put(q.x()); put(q.y()); put(q.z());
+      put3(xn.omega);
+      put3(ref.p);
+      put3(ref.v);
+      put3(ref.a);
+      put3(o.e_R);
+      put(o.wrench.u_T_N);
+      put3(o.wrench.tau_Nm);
+      for (int r = 0; r < 4; ++r) put(xn.rotor_speed_radps(r));
+      put3(o.e_p);
+      put(ref.yaw);
+      put(static_cast<double>(o.status));
+      if (estimator) {
+        put3(estimator->force_world_N());
+        put3(estimator->torque_body_Nm());
+        put(mass->raw_mass_kg());
+      }
+      if (apf_mission) {
+        if (plan.trajectory) {  // offline: the force field at the vehicle, for the plots
+          last_force = planning::total_force(xn.p, sc.mission.goals[std::min(goal_index, sc.mission.goals.size() - 1)],
+                                             sc.mission.offline.apf, *plan.source);
+        }
+        put3(last_force.attractive);
+        put3(last_force.repulsive);
+        put3(last_force.total);
+        put(std::isfinite(clearance) ? clearance : -1.0);
+      }
+      result.log.row(row.data(), i);
+    }
+    if (options.progress && k % progress_every == 0) options.progress(static_cast<double>(k) / n_steps);
+  }
+
+  // ---- summary ----
+  const RigidBodyState& xf = plant.state();
+  s.steps = k;
+  s.sim_time_s = k * dt;
+  s.final_position_error_m = (xf.p - sc.mission.goals.back()).norm();
+  s.rms_position_error_m = err_samples ? std::sqrt(err_sq_sum / err_samples) : 0.0;
+  s.steady_state_position_error_m = tail_samples ? std::sqrt(tail_err_sq / tail_samples) : s.rms_position_error_m;
+  s.saturated_fraction = control_cycles ? static_cast<double>(saturated_cycles) / control_cycles : 0.0;
+  s.control_step_us = control_cycles ? 1e6 * control_time_s / control_cycles : 0.0;
+  if (has_obstacles) s.min_clearance_m = std::isfinite(min_clearance) ? min_clearance : 0.0;
+  if (mass && mass->has_estimate()) s.estimated_mass_kg = mass->mass_kg();
+  else if (mass) s.estimated_mass_kg = mass->raw_mass_kg();
+  if (apf_mission) {
+    s.max_repulsive_force = plan.max_repulsive;
+    s.path_length_m = plan.path_length;
+  }
+  s.max_desired_acceleration_mps2 = max_ad;
+  if (!end_status.empty()) {
+    s.status = end_status;
+  } else {
+    const bool all_goals = s.goals_reached == s.goals_total;
+    const bool settled = s.final_position_error_m < sc.mission.goal_tolerance_m;
+    s.status = all_goals && settled ? "success" : plan.planner_stuck ? "stuck" : "timeout";
+  }
+  s.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  s.real_time_factor = s.wall_time_s > 0.0 ? s.sim_time_s / s.wall_time_s : 0.0;
+  if (options.progress) options.progress(1.0);
+  return result;
+}
+
+namespace {
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+std::string opt(const std::optional<double>& v) { return v ? num(*v) : "null"; }
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    out += c;
+  }
+  return out + "\"";
+}
+}  // namespace
+
+std::string Summary::to_json() const {
+  std::ostringstream j;
+  j << "{\n";
+  auto kv = [&](const char* k, const std::string& v, bool last = false) {
+    j << "  \"" << k << "\": " << v << (last ? "\n" : ",\n");
+  };
+  kv("scenario", quoted(scenario));
+  kv("status", quoted(status));
+  kv("goals_reached", std::to_string(goals_reached));
+  kv("goals_total", std::to_string(goals_total));
+  kv("collisions", std::to_string(collisions));
+  kv("min_clearance_m", opt(min_clearance_m));
+  kv("final_position_error_m", num(final_position_error_m));
+  kv("rms_position_error_m", num(rms_position_error_m));
+  kv("max_position_error_m", num(max_position_error_m));
+  kv("steady_state_position_error_m", num(steady_state_position_error_m));
+  kv("max_attitude_error_rad", num(max_attitude_error_rad));
+  kv("max_thrust_N", num(max_thrust_N));
+  kv("saturated_fraction", num(saturated_fraction));
+  kv("sim_time_s", num(sim_time_s));
+  kv("wall_time_s", num(wall_time_s));
+  kv("real_time_factor", num(real_time_factor));
+  kv("steps", std::to_string(steps));
+  kv("estimated_mass_kg", opt(estimated_mass_kg));
+  kv("true_mass_kg", num(true_mass_kg));
+  kv("max_repulsive_force", opt(max_repulsive_force));
+  kv("path_length_m", opt(path_length_m));
+  kv("time_to_goal_s", opt(time_to_goal_s));
+  kv("max_desired_acceleration_mps2", opt(max_desired_acceleration_mps2));
+  kv("control_step_us", num(control_step_us), true);
+  j << "}\n";
+  return j.str();
+}
+
+}  // namespace geoflight::sim
