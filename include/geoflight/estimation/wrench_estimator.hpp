@@ -186,25 +186,17 @@ class WrenchEstimator {
     // Mean external wrench over the step: (q_k - q_{k-1} - int beta dt) / dt. Gravity and
     // the held u_T, tau integrate exactly; R e3 and -omega x I_b omega by the trapezoid rule.
     Vector6d w_bar;
-    w_bar.head<3>() = (q.head<3>() - q_prev_.head<3>()) / dt_s -
+    w_bar.head<3>() = (q.head<3>() - q_prev_.head<3>()) * inv_dt_ -
                       (p_.mass_kg * p_.gravity_mps2 * Eigen::Vector3d::UnitZ() -
                        (0.5 * in.thrust_N) * (Re3 + Re3_prev_));
-    w_bar.tail<3>() = (q.tail<3>() - q_prev_.tail<3>()) / dt_s -
+    w_bar.tail<3>() = (q.tail<3>() - q_prev_.tail<3>()) * inv_dt_ -
                       (0.5 * (gyro + gyro_prev_) + in.torque_body_Nm);
 
-    // gamma <- Ad gamma + Bd w_bar (exact ZOH discretisation of eqs. 23-24).
-    std::array<Vector6d, kMaxEstimatorOrder> next;
-    double checksum = 0.0;
-    for (int i = 0; i < r_; ++i) {
-      next[i] = Bd_(i) * w_bar;
-      for (int j = 0; j < r_; ++j) next[i] += Ad_(i, j) * gamma_[j];
-      checksum += next[i].sum();
-    }
-    if (!std::isfinite(checksum)) {  // finite but absurd inputs overflowed
+    if (!advance_chain(w_bar)) {  // finite but absurd inputs overflowed
       reject(EstimatorStatus::kResultRejected);
       return;
     }
-    for (int i = 0; i < r_; ++i) gamma_[i] = next[i];
+    w_hat_ = gamma_[r_ - 1];
     q_prev_ = q;
     Re3_prev_ = Re3;
     have_Re3_prev_ = true;
@@ -219,9 +211,9 @@ class WrenchEstimator {
   }
 
   /// w_hat = gamma_r = [f_e_hat (world, N); tau_e_hat (body, N m)].
-  const Vector6d& wrench() const noexcept { return gamma_[r_ - 1]; }
-  Eigen::Vector3d force_world_N() const noexcept { return gamma_[r_ - 1].head<3>(); }
-  Eigen::Vector3d torque_body_Nm() const noexcept { return gamma_[r_ - 1].tail<3>(); }
+  const Vector6d& wrench() const noexcept { return w_hat_; }
+  Eigen::Vector3d force_world_N() const noexcept { return w_hat_.head<3>(); }
+  Eigen::Vector3d torque_body_Nm() const noexcept { return w_hat_.tail<3>(); }
   /// gamma_i, i = 1..r (internal states of eq. 23, unit of a wrench).
   const Vector6d& gamma(int i) const noexcept { return gamma_[i - 1]; }
 
@@ -236,6 +228,36 @@ class WrenchEstimator {
   static constexpr int kN = kMaxEstimatorOrder;
   using ChainMatrix = Eigen::Matrix<double, kN, kN>;
   using ChainVector = Eigen::Matrix<double, kN, 1>;
+
+  /// gamma <- Ad gamma + Bd w_bar (exact ZOH discretisation of eqs. 23-24). Dispatching on
+  /// r to a fixed-size product lets the compiler unroll it; false (and no change) if the
+  /// result would not be finite.
+  template <int R>
+  bool advance_fixed(const Vector6d& w_bar) noexcept {
+    std::array<Vector6d, R> next;
+    double checksum = 0.0;
+    for (int i = 0; i < R; ++i) {
+      next[i] = Bd_(i) * w_bar;
+      for (int j = 0; j < R; ++j) next[i] += Ad_(i, j) * gamma_[j];
+      checksum += next[i].sum();
+    }
+    if (!std::isfinite(checksum)) return false;
+    for (int i = 0; i < R; ++i) gamma_[i] = next[i];
+    return true;
+  }
+  bool advance_chain(const Vector6d& w_bar) noexcept {
+    static_assert(kN == 8, "advance_chain dispatches orders 1..8");
+    switch (r_) {
+      case 1: return advance_fixed<1>(w_bar);
+      case 2: return advance_fixed<2>(w_bar);
+      case 3: return advance_fixed<3>(w_bar);
+      case 4: return advance_fixed<4>(w_bar);
+      case 5: return advance_fixed<5>(w_bar);
+      case 6: return advance_fixed<6>(w_bar);
+      case 7: return advance_fixed<7>(w_bar);
+      default: return advance_fixed<8>(w_bar);
+    }
+  }
 
   Vector6d momentum(const Eigen::Vector3d& v, const Eigen::Vector3d& omega) const noexcept {
     Vector6d q;
@@ -261,6 +283,7 @@ class WrenchEstimator {
   }
   void clear_chain() noexcept {
     for (auto& g : gamma_) g.setZero();
+    w_hat_.setZero();
     anchored_ = false;
     status_ = EstimatorStatus::kNotStarted;
   }
@@ -276,6 +299,7 @@ class WrenchEstimator {
     Ad_.topLeftCorner(r_, r_) = E.topLeftCorner(r_, r_);
     Bd_.head(r_) = E.block(0, r_, r_, 1);
     dt_cached_ = dt;
+    inv_dt_ = 1.0 / dt;
   }
 
   WrenchEstimatorParams p_;
@@ -283,8 +307,9 @@ class WrenchEstimator {
   EstimatorGains K_{};
   ChainMatrix A_, Ad_;
   ChainVector B_, Bd_;
-  double dt_cached_ = -1.0;
+  double dt_cached_ = -1.0, inv_dt_ = 0.0;
   std::array<Vector6d, kN> gamma_;
+  Vector6d w_hat_;
   Vector6d q_prev_ = Vector6d::Zero();
   Eigen::Vector3d Re3_prev_ = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d gyro_prev_ = Eigen::Vector3d::Zero();
