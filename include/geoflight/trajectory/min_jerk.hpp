@@ -1,0 +1,236 @@
+#pragma once
+// Minimum-jerk trajectory through timed waypoints: the role MATLAB's minjerkpolytraj plays
+// in the paper (section VI-A), turning the APF's waypoints (one every T_s = 10 ms) into a
+// reference with the jerk and snap the geometric controller needs.
+//
+// Among all C^2 curves through p_k at t_k with v = a = 0 at both ends, the one minimising
+// J = int |p'''|^2 dt is piecewise quintic (Euler-Lagrange: p^(6) = 0 between knots) with
+// jerk and snap continuous at the interior knots (the natural conditions at a knot where
+// v and a are free). Each segment is the quintic Hermite interpolant of (p, v, a) at its two
+// ends; the interior knot velocities and accelerations follow from dJ/d(v_k, a_k) = 0, a
+// symmetric positive definite block-tridiagonal system with 2x2 blocks. One O(n) block
+// elimination serves x, y, z and yaw, since the matrix depends only on the knot times.
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "geoflight/math/constants.hpp"
+#include "geoflight/trajectory/reference.hpp"
+
+namespace geoflight::trajectory {
+
+class MinJerkTrajectory {
+ public:
+  /// times_s: strictly increasing t_k (s); positions_m: p_k (world NED, m); yaw_rad: psi_k
+  /// (rad), either empty (yaw 0 throughout) or one per waypoint. Yaw waypoints are unwrapped
+  /// so that each leg turns the short way; the reported yaw is continuous, not wrapped.
+  /// Throws std::invalid_argument on inconsistent input.
+  MinJerkTrajectory(std::vector<double> times_s, const std::vector<Eigen::Vector3d>& positions_m,
+                    const std::vector<double>& yaw_rad = {})
+      : t_(std::move(times_s)) {
+    validate(positions_m, yaw_rad);
+    const std::size_t n = t_.size();
+    Knots knots(n);
+    for (std::size_t k = 0; k < n; ++k) knots.p[k].head<3>() = positions_m[k];
+    unwrap_yaw(yaw_rad, knots);
+    solve_knot_derivatives(knots);
+    build_segments(knots);
+  }
+
+  /// Reference at time t (s). On [t_0, t_end] the spline (at the ends v = a = 0, while jerk
+  /// and snap are the one-sided values); before t_0 and after t_end (and for a NaN t: the
+  /// start) it holds the end point with zero derivatives. O(log n), allocation-free.
+  FlatReference evaluate(double t) const noexcept {
+    if (!(t >= t_.front())) return hold(0);
+    if (t > t_.back()) return hold(t_.size() - 1);
+    // Segment i with t_i <= t < t_{i+1}; t_end itself closes the last segment.
+    const std::size_t i = std::min(
+        static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1,
+        t_.size() - 2);
+    const double h = t_[i + 1] - t_[i];
+    const double x = (t - t_[i]) / h;  // normalised time tau in [0, 1)
+    const double x2 = x * x, x3 = x2 * x, x4 = x3 * x, x5 = x4 * x;
+    using Row6 = Eigen::Matrix<double, 6, 1>;
+    const double ih = 1.0 / h, ih2 = ih * ih, ih3 = ih2 * ih, ih4 = ih3 * ih;
+    const Row6 b0(1.0, x, x2, x3, x4, x5);
+    const Row6 b1 = Row6(0.0, 1.0, 2.0 * x, 3.0 * x2, 4.0 * x3, 5.0 * x4) * ih;
+    const Row6 b2 = Row6(0.0, 0.0, 2.0, 6.0 * x, 12.0 * x2, 20.0 * x3) * ih2;
+    const Row6 b3 = Row6(0.0, 0.0, 0.0, 6.0, 24.0 * x, 60.0 * x2) * ih3;
+    const Row6 b4 = Row6(0.0, 0.0, 0.0, 0.0, 24.0, 120.0 * x) * ih4;
+    const Coefficients& c = coeff_[i];
+    FlatReference r;
+    const Eigen::Vector4d d0 = c * b0, d1 = c * b1, d2 = c * b2;
+    r.p = d0.head<3>();
+    r.v = d1.head<3>();
+    r.a = d2.head<3>();
+    r.j = c.topRows<3>() * b3;
+    r.s = c.topRows<3>() * b4;
+    r.yaw = d0(3);
+    r.yaw_rate = d1(3);
+    r.yaw_acc = d2(3);
+    return r;
+  }
+
+  double start_time() const noexcept { return t_.front(); }
+  double end_time() const noexcept { return t_.back(); }
+  std::size_t num_waypoints() const noexcept { return t_.size(); }
+  const std::vector<double>& times() const noexcept { return t_; }
+
+ private:
+  // Per segment: rows x, y, z, yaw; column i multiplies tau^i, with tau = (t - t_k) / h_k.
+  using Coefficients = Eigen::Matrix<double, 4, 6>;
+  using Block = Eigen::Matrix2d;             // rows/cols: (v, a) of one knot
+  using Rhs = Eigen::Matrix<double, 2, 4>;   // (v, a) x (x, y, z, yaw)
+
+  struct Knots {
+    explicit Knots(std::size_t n) : p(n, Eigen::Vector4d::Zero()), v(n, Eigen::Vector4d::Zero()),
+                                    a(n, Eigen::Vector4d::Zero()) {}
+    std::vector<Eigen::Vector4d> p, v, a;  // (x, y, z, yaw) at each knot
+  };
+
+  void validate(const std::vector<Eigen::Vector3d>& p, const std::vector<double>& yaw) const {
+    const std::size_t n = t_.size();
+    if (n < 2) throw std::invalid_argument("MinJerkTrajectory: need at least 2 waypoints");
+    if (p.size() != n) {
+      throw std::invalid_argument("MinJerkTrajectory: " + std::to_string(n) + " times but " +
+                                  std::to_string(p.size()) + " positions");
+    }
+    if (!yaw.empty() && yaw.size() != n) {
+      throw std::invalid_argument("MinJerkTrajectory: yaw must be empty or one per waypoint");
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!std::isfinite(t_[k]) || !p[k].allFinite() || (!yaw.empty() && !std::isfinite(yaw[k]))) {
+        throw std::invalid_argument("MinJerkTrajectory: waypoint " + std::to_string(k) +
+                                    " is not finite");
+      }
+      if (k > 0 && !(t_[k] > t_[k - 1])) {
+        throw std::invalid_argument("MinJerkTrajectory: times must be strictly increasing (t[" +
+                                    std::to_string(k) + "] <= t[" + std::to_string(k - 1) + "])");
+      }
+    }
+  }
+
+  static void unwrap_yaw(const std::vector<double>& yaw, Knots& knots) {
+    if (yaw.empty()) return;
+    knots.p[0](3) = yaw[0];
+    for (std::size_t k = 1; k < yaw.size(); ++k) {
+      // Step to the nearest equivalent angle: remainder gives a result in [-pi, pi].
+      knots.p[k](3) = knots.p[k - 1](3) + std::remainder(yaw[k] - yaw[k - 1], math::kTwoPi);
+    }
+  }
+
+  // Gradient of (1/2) J with respect to (v_k, a_k), from integrating by parts on each
+  // quintic: dJ/2 = sum over segments of [p''' d(p'') - p'''' d(p')] at its ends, so the rows
+  // are (snap(t_k+) - snap(t_k-), jerk(t_k-) - jerk(t_k+)): zero is C^4 continuity. With
+  // the segment's end values, jerk and snap at its ends are (h the duration, dP = p1 - p0)
+  //   j0 h^3 = 60 dP - 36 h v0 - 24 h v1 - 9 h^2 a0 + 3 h^2 a1
+  //   j1 h^3 = 60 dP - 24 h v0 - 36 h v1 - 3 h^2 a0 + 9 h^2 a1
+  //   s0 h^4 = -360 dP + 192 h v0 + 168 h v1 + 36 h^2 a0 - 24 h^2 a1
+  //   s1 h^4 = 360 dP - 168 h v0 - 192 h v1 - 24 h^2 a0 + 36 h^2 a1
+  // A segment h contributes to its left knot's diagonal block DL, to its right knot's DR and
+  // couples them by U (left rows, right columns) and U^T.
+  static Block DL(double h) {
+    Block B;
+    B << 192.0 / (h * h * h), 36.0 / (h * h), 36.0 / (h * h), 9.0 / h;
+    return B;
+  }
+  static Block DR(double h) {
+    Block B;
+    B << 192.0 / (h * h * h), -36.0 / (h * h), -36.0 / (h * h), 9.0 / h;
+    return B;
+  }
+  static Block U(double h) {
+    Block B;
+    B << 168.0 / (h * h * h), -24.0 / (h * h), 24.0 / (h * h), -3.0 / h;
+    return B;
+  }
+
+  void solve_knot_derivatives(Knots& knots) const {
+    const std::size_t n = t_.size();
+    if (n < 3) return;  // no interior knot: both ends are at rest
+    const std::size_t m = n - 2;  // interior knots 1..n-2, unknown index k-1
+    auto h = [&](std::size_t i) { return t_[i + 1] - t_[i]; };
+    // Symmetric diagonal scaling by a local time T_k (unknowns v T, a T^2) equalises the
+    // magnitudes of the blocks, which otherwise span 1/h^3 to 1/h.
+    std::vector<Block> S(m);
+    for (std::size_t k = 1; k <= n - 2; ++k) {
+      const double T = 0.5 * (h(k - 1) + h(k));
+      S[k - 1] = Eigen::Vector2d(T, T * T).asDiagonal();
+      S[k - 1] = S[k - 1].inverse().eval();
+    }
+    // Block elimination (block LDL^T of an SPD matrix: stable without pivoting).
+    std::vector<Block> Dinv(m), Uk(m);
+    std::vector<Rhs> b(m);
+    for (std::size_t k = 1; k <= n - 2; ++k) {
+      const std::size_t idx = k - 1;
+      const double hl = h(k - 1), hr = h(k);
+      const Eigen::Vector4d dPl = knots.p[k] - knots.p[k - 1], dPr = knots.p[k + 1] - knots.p[k];
+      Rhs rhs;
+      rhs.row(0) = (360.0 / (hr * hr * hr * hr)) * dPr.transpose() +
+                   (360.0 / (hl * hl * hl * hl)) * dPl.transpose();
+      rhs.row(1) = (60.0 / (hr * hr * hr)) * dPr.transpose() - (60.0 / (hl * hl * hl)) * dPl.transpose();
+      Block D = S[idx] * (DR(hl) + DL(hr)) * S[idx];
+      rhs = S[idx] * rhs;
+      if (idx + 1 < m) Uk[idx] = S[idx] * U(hr) * S[idx + 1];
+      if (idx > 0) {
+        const Block L = Uk[idx - 1].transpose();
+        D -= L * Dinv[idx - 1] * Uk[idx - 1];
+        rhs -= L * Dinv[idx - 1] * b[idx - 1];
+      }
+      Dinv[idx] = D.inverse();
+      b[idx] = rhs;
+    }
+    Rhs y_next = Rhs::Zero();
+    for (std::size_t idx = m; idx-- > 0;) {
+      Rhs y = b[idx];
+      if (idx + 1 < m) y -= Uk[idx] * y_next;
+      y = (Dinv[idx] * y).eval();
+      y_next = y;
+      const Rhs x = S[idx] * y;  // back to (v, a)
+      knots.v[idx + 1] = x.row(0).transpose();
+      knots.a[idx + 1] = x.row(1).transpose();
+    }
+  }
+
+  void build_segments(const Knots& k) {
+    const std::size_t n = t_.size();
+    coeff_.resize(n - 1);
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      const double h = t_[i + 1] - t_[i];
+      // Quintic Hermite in tau with scaled end derivatives V = v h, A = a h^2.
+      const Eigen::Vector4d dP = k.p[i + 1] - k.p[i];
+      const Eigen::Vector4d V0 = k.v[i] * h, V1 = k.v[i + 1] * h;
+      const Eigen::Vector4d A0 = k.a[i] * (h * h), A1 = k.a[i + 1] * (h * h);
+      Coefficients& c = coeff_[i];
+      c.col(0) = k.p[i];
+      c.col(1) = V0;
+      c.col(2) = 0.5 * A0;
+      c.col(3) = 10.0 * dP - 6.0 * V0 - 4.0 * V1 - 1.5 * A0 + 0.5 * A1;
+      c.col(4) = -15.0 * dP + 8.0 * V0 + 7.0 * V1 + 1.5 * A0 - A1;
+      c.col(5) = 6.0 * dP - 3.0 * V0 - 3.0 * V1 - 0.5 * A0 + 0.5 * A1;
+    }
+    start_ = k.p.front();
+    end_ = k.p.back();
+  }
+
+  FlatReference hold(std::size_t knot) const noexcept {
+    FlatReference r;
+    const Eigen::Vector4d& p = knot == 0 ? start_ : end_;
+    r.p = p.head<3>();
+    r.yaw = p(3);
+    return r;
+  }
+
+  std::vector<double> t_;
+  std::vector<Coefficients> coeff_;
+  Eigen::Vector4d start_ = Eigen::Vector4d::Zero(), end_ = Eigen::Vector4d::Zero();
+};
+
+}  // namespace geoflight::trajectory
