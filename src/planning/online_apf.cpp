@@ -1,0 +1,207 @@
+#include "geoflight/planning/online_apf.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "geoflight/planning/local_minimum.hpp"
+
+namespace geoflight::planning {
+
+const char* to_string(OnlineRepulsionMode m) noexcept {
+  switch (m) {
+    case OnlineRepulsionMode::kPointSum: return "point_sum";
+    case OnlineRepulsionMode::kAreaWeighted: return "area_weighted";
+    case OnlineRepulsionMode::kNormalisedSum: return "normalised_sum";
+    case OnlineRepulsionMode::kNearest: return "nearest";
+  }
+  return "unknown";
+}
+
+void OnlineApfParams::validate() const {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("OnlineApfParams: " + what); };
+  repulsive.validate();
+  if (!(vehicle_radius_m >= 0.0) || !std::isfinite(vehicle_radius_m)) fail("vehicle_radius_m must be >= 0");
+  if (!(reference_area_m2 > 0.0) || !std::isfinite(reference_area_m2)) fail("reference_area_m2 must be > 0");
+  if (!(eta_min_m > 0.0) || !(eta_min_m < repulsive.eta0_m)) fail("eta_min_m must lie in (0, eta0_m)");
+  if (!(ground_clearance_m >= 0.0) || !std::isfinite(ground_clearance_m)) fail("ground_clearance_m must be >= 0");
+  if (!(below_start_m >= 0.0) || !(below_end_m > below_start_m)) fail("need 0 <= below_start_m < below_end_m");
+  if (!(smoothing_time_constant_s >= 0.0) || !std::isfinite(smoothing_time_constant_s))
+    fail("smoothing_time_constant_s must be >= 0");
+  if (!(max_rate_per_s > 0.0)) fail("max_rate_per_s must be > 0 (infinity: off)");
+  if (!(max_force > 0.0)) fail("max_force must be > 0 (infinity: off)");
+}
+
+namespace {
+
+// 1 at x <= 0, 0 at x >= 1, C^1 in between.
+double fade(double x) noexcept {
+  if (x <= 0.0) return 1.0;
+  if (x >= 1.0) return 0.0;
+  return 1.0 - x * x * (3.0 - 2.0 * x);
+}
+
+// Eq. (20) for one obstacle point c seen from q with clearance eta, its horizontal part faded
+// for points below the vehicle (see the header).
+Eigen::Vector3d point_force(const Eigen::Vector3d& q, const Eigen::Vector3d& from, double eta, double dz_below,
+                            const OnlineApfParams& p) noexcept {
+  const double mag = repulsive_magnitude(eta, p.repulsive, p.eta_min_m);
+  if (mag == 0.0) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d d = q - from;
+  const double n = d.norm();
+  if (!(n > 1e-12)) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d f = (mag / n) * d;
+  if (std::isfinite(p.below_end_m)) {
+    const double h = fade((dz_below - p.below_start_m) / (p.below_end_m - p.below_start_m));
+    f.x() *= h;
+    f.y() *= h;
+  }
+  return f;
+}
+
+}  // namespace
+
+OnlineApfSource::OnlineApfSource(const mapping::OccupancyMap& map, const OnlineApfParams& params)
+    : map_(&map), p_(params) {
+  p_.validate();
+  centers_.reserve(p_.reserve_voxels);
+}
+
+OnlineRepulsion OnlineApfSource::query(const Eigen::Vector3d& q) const noexcept {
+  OnlineRepulsion r;
+  if (!q.allFinite()) return r;
+  const double res = map_->params().resolution_m;
+  const double half = 0.5 * res;
+  const double reach = p_.repulsive.eta0_m + p_.vehicle_radius_m;
+  const double ground_z = -p_.ground_clearance_m;
+
+  if (p_.mode == OnlineRepulsionMode::kNearest) {
+    const mapping::NearestOccupied n = map_->nearest_occupied(q, reach + half);
+    if (n.found && n.center_m.z() <= ground_z) {
+      r.voxels_in_range = r.voxels_used = 1;
+      r.min_eta_m = n.distance_m - p_.vehicle_radius_m;
+      r.nearest_m = n.point_m;
+      r.inside = n.distance_m == 0.0;
+      // Inside a cube the nearest point is q itself: leave away from the voxel's centre.
+      const Eigen::Vector3d from = r.inside ? n.center_m : n.point_m;
+      r.raw = point_force(q, from, r.min_eta_m, n.center_m.z() - q.z(), p_);
+      r.filtered = r.raw;
+      return r;
+    }
+    if (!n.found) return r;
+    // The nearest voxel is ground (a map built without ground rejection): fall through to the
+    // scan below and keep only its nearest non-ground cube.
+  }
+
+  r.voxels_in_range = map_->occupied_within(q, reach, centers_);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double sum_norm = 0.0, max_norm = 0.0;
+  double best_cube = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d best_cube_point = Eigen::Vector3d::Zero(), best_cube_center = Eigen::Vector3d::Zero();
+  double best_center = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& c : centers_) {
+    if (c.z() > ground_z) continue;  // ground is never an obstacle
+    ++r.voxels_used;
+    const Eigen::Vector3d d = q - c;
+    const double dist = d.norm();
+    if ((d.cwiseAbs().array() <= half).all()) r.inside = true;
+    if (dist < best_center) {
+      best_center = dist;
+      r.nearest_m = c;
+    }
+    if (p_.mode == OnlineRepulsionMode::kNearest) {
+      const Eigen::Vector3d on_cube = q.cwiseMax((c.array() - half).matrix()).cwiseMin((c.array() + half).matrix());
+      const double dc = (on_cube - q).norm();
+      if (dc < best_cube) {
+        best_cube = dc;
+        best_cube_point = on_cube;
+        best_cube_center = c;
+      }
+      continue;
+    }
+    const Eigen::Vector3d f = point_force(q, c, dist - p_.vehicle_radius_m, c.z() - q.z(), p_);
+    sum += f;
+    const double fn = f.norm();
+    sum_norm += fn;
+    max_norm = std::max(max_norm, fn);
+  }
+  if (r.voxels_used == 0) return r;
+
+  switch (p_.mode) {
+    case OnlineRepulsionMode::kPointSum:
+      r.raw = sum;
+      break;
+    case OnlineRepulsionMode::kAreaWeighted:
+      r.raw = (res * res / p_.reference_area_m2) * sum;
+      break;
+    case OnlineRepulsionMode::kNormalisedSum:
+      r.raw = sum_norm > 0.0 ? Eigen::Vector3d((max_norm / sum_norm) * sum) : Eigen::Vector3d::Zero();
+      break;
+    case OnlineRepulsionMode::kNearest: {
+      r.min_eta_m = best_cube - p_.vehicle_radius_m;
+      r.nearest_m = best_cube_point;
+      const Eigen::Vector3d from = best_cube == 0.0 ? best_cube_center : best_cube_point;
+      r.raw = point_force(q, from, r.min_eta_m, best_cube_center.z() - q.z(), p_);
+      r.filtered = r.raw;
+      return r;
+    }
+  }
+  r.min_eta_m = best_center - p_.vehicle_radius_m;
+  r.filtered = r.raw;
+  return r;
+}
+
+const OnlineRepulsion& OnlineApfSource::update(const Eigen::Vector3d& q, double dt_s) noexcept {
+  const Eigen::Vector3d previous = last_.filtered;
+  const bool had_state = has_filter_state_;
+  last_ = query(q);  // filtered = raw: the first cycle starts from the raw value, not from zero
+  last_q_ = q;
+  has_filter_state_ = true;
+  if (had_state && !(dt_s > 0.0)) {
+    last_.filtered = previous;
+  } else if (had_state) {
+    Eigen::Vector3d f = last_.raw;
+    if (p_.smoothing_time_constant_s > 0.0)
+      f = previous + (1.0 - std::exp(-dt_s / p_.smoothing_time_constant_s)) * (last_.raw - previous);
+    Eigen::Vector3d step = f - previous;
+    const double max_step = p_.max_rate_per_s * dt_s;
+    const double sn = step.norm();
+    if (sn > max_step) step *= max_step / sn;
+    last_.filtered = previous + step;
+  }
+  const double n = last_.filtered.norm();
+  if (n > p_.max_force) last_.filtered *= p_.max_force / n;
+  return last_;
+}
+
+void OnlineApfSource::reset() noexcept {
+  last_ = OnlineRepulsion{};
+  last_q_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  has_filter_state_ = false;
+}
+
+void OnlineApfSource::emit(const OnlineRepulsion& r, const Eigen::Vector3d& f, RepulsionAccumulator& acc) const noexcept {
+  if (std::isfinite(r.min_eta_m)) {
+    // The clearance report: k_r = 0 adds no force but records eta, the nearest point, inside.
+    ObstacleInfluence o;
+    o.eta_m = r.min_eta_m;
+    o.nearest_m = r.nearest_m;
+    o.inside = r.inside;
+    o.params = p_.repulsive;
+    o.params.k_r = 0.0;
+    acc.add(o);
+  }
+  add_force(acc, f);
+}
+
+void OnlineApfSource::operator()(const Eigen::Vector3d& q, RepulsionAccumulator& acc) const noexcept {
+  if (has_filter_state_ && q == last_q_) {
+    emit(last_, last_.filtered, acc);
+    return;
+  }
+  const OnlineRepulsion r = query(q);
+  emit(r, r.raw, acc);
+}
+
+}  // namespace geoflight::planning
