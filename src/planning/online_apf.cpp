@@ -42,8 +42,8 @@ double fade(double x) noexcept {
   return 1.0 - x * x * (3.0 - 2.0 * x);
 }
 
-// Eq. (20) for one obstacle point c seen from q with clearance eta, its horizontal part faded
-// for points below the vehicle (see the header).
+// Eq. (20) for one obstacle point `from` seen from q with clearance eta, its horizontal part
+// faded for points dz_below under the vehicle's centre (see the header).
 Eigen::Vector3d point_force(const Eigen::Vector3d& q, const Eigen::Vector3d& from, double eta, double dz_below,
                             const OnlineApfParams& p) noexcept {
   const double mag = repulsive_magnitude(eta, p.repulsive, p.eta_min_m);
@@ -85,7 +85,7 @@ OnlineRepulsion OnlineApfSource::query(const Eigen::Vector3d& q) const noexcept 
       r.inside = n.distance_m == 0.0;
       // Inside a cube the nearest point is q itself: leave away from the voxel's centre.
       const Eigen::Vector3d from = r.inside ? n.center_m : n.point_m;
-      r.raw = point_force(q, from, r.min_eta_m, n.center_m.z() - q.z(), p_);
+      r.raw = point_force(q, from, r.min_eta_m, n.point_m.z() - q.z(), p_);
       r.filtered = r.raw;
       return r;
     }
@@ -94,39 +94,34 @@ OnlineRepulsion OnlineApfSource::query(const Eigen::Vector3d& q) const noexcept 
     // scan below and keep only its nearest non-ground cube.
   }
 
-  r.voxels_in_range = map_->occupied_within(q, reach, centers_);
+  r.voxels_in_range = map_->occupied_within(q, reach + half, centers_);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double sum_norm = 0.0, max_norm = 0.0;
-  double best_cube = std::numeric_limits<double>::infinity();
-  Eigen::Vector3d best_cube_point = Eigen::Vector3d::Zero(), best_cube_center = Eigen::Vector3d::Zero();
-  double best_center = std::numeric_limits<double>::infinity();
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d best_point = Eigen::Vector3d::Zero(), best_center = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& c : centers_) {
     if (c.z() > ground_z) continue;  // ground is never an obstacle
     ++r.voxels_used;
-    const Eigen::Vector3d d = q - c;
-    const double dist = d.norm();
-    if ((d.cwiseAbs().array() <= half).all()) r.inside = true;
-    if (dist < best_center) {
-      best_center = dist;
-      r.nearest_m = c;
+    // The voxel is the cube around its centre: distance and direction to its nearest point.
+    const Eigen::Vector3d on_cube = q.cwiseMax((c.array() - half).matrix()).cwiseMin((c.array() + half).matrix());
+    const double dist = (q - on_cube).norm();
+    if (dist < best) {
+      best = dist;
+      best_point = on_cube;
+      best_center = c;
     }
-    if (p_.mode == OnlineRepulsionMode::kNearest) {
-      const Eigen::Vector3d on_cube = q.cwiseMax((c.array() - half).matrix()).cwiseMin((c.array() + half).matrix());
-      const double dc = (on_cube - q).norm();
-      if (dc < best_cube) {
-        best_cube = dc;
-        best_cube_point = on_cube;
-        best_cube_center = c;
-      }
-      continue;
-    }
-    const Eigen::Vector3d f = point_force(q, c, dist - p_.vehicle_radius_m, c.z() - q.z(), p_);
+    if (p_.mode == OnlineRepulsionMode::kNearest) continue;
+    const Eigen::Vector3d f =
+        point_force(q, dist > 0.0 ? on_cube : c, dist - p_.vehicle_radius_m, on_cube.z() - q.z(), p_);
     sum += f;
     const double fn = f.norm();
     sum_norm += fn;
     max_norm = std::max(max_norm, fn);
   }
   if (r.voxels_used == 0) return r;
+  r.min_eta_m = best - p_.vehicle_radius_m;
+  r.nearest_m = best_point;
+  r.inside = best == 0.0;
 
   switch (p_.mode) {
     case OnlineRepulsionMode::kPointSum:
@@ -138,16 +133,10 @@ OnlineRepulsion OnlineApfSource::query(const Eigen::Vector3d& q) const noexcept 
     case OnlineRepulsionMode::kNormalisedSum:
       r.raw = sum_norm > 0.0 ? Eigen::Vector3d((max_norm / sum_norm) * sum) : Eigen::Vector3d::Zero();
       break;
-    case OnlineRepulsionMode::kNearest: {
-      r.min_eta_m = best_cube - p_.vehicle_radius_m;
-      r.nearest_m = best_cube_point;
-      const Eigen::Vector3d from = best_cube == 0.0 ? best_cube_center : best_cube_point;
-      r.raw = point_force(q, from, r.min_eta_m, best_cube_center.z() - q.z(), p_);
-      r.filtered = r.raw;
-      return r;
-    }
+    case OnlineRepulsionMode::kNearest:
+      r.raw = point_force(q, best > 0.0 ? best_point : best_center, r.min_eta_m, best_point.z() - q.z(), p_);
+      break;
   }
-  r.min_eta_m = best_center - p_.vehicle_radius_m;
   r.filtered = r.raw;
   return r;
 }

@@ -2,9 +2,16 @@
 // The online APF of section VII-B: the repulsion of eqs. (19)-(22) computed from an
 // occupancy map built from lidar scans while flying (the planner never sees the true world).
 //
+// Every occupied voxel within eta_0 is an obstacle point of its own, at the point of its cube
+// nearest to the vehicle: eta = |q - p| - vehicle radius. The cube, not its centre: a planar
+// lidar flown level maps a one-voxel band whose centres lie up to half a voxel above or below
+// the vehicle; with centres, every point force gets a vertical part of the same sign, which
+// the attraction toward a goal at the same altitude barely opposes (k_a dz / |e|), and the
+// vehicle crept up the walls it was held off by (it climbed over the city's gas station). The
+// cube's nearest point is level with the vehicle whenever the band spans its altitude, and it
+// is the conservative distance (never more than the centre's).
 // Repulsion modes (OnlineRepulsionMode):
-//  - kPointSum: the paper's online rule, every occupied voxel centre within eta_0 of the
-//    vehicle is an obstacle point of its own, eta = |q - c| - vehicle radius, summed. Its size
+//  - kPointSum: the paper's online rule, the point forces summed. Its size
 //    is the voxel count times a point's force: it grows as the resolution shrinks (x8 from
 //    0.2 m to 0.1 m for a surface seen from several heights) and is huge near a dense wall.
 //  - kAreaWeighted: the same sum, each voxel weighted by resolution^2 / reference_area_m2, so
@@ -29,8 +36,8 @@
 //    close points of a horizontal surface seen only partly, whose point forces have a large
 //    horizontal part that appears suddenly and pushes the vehicle back off the obstacle it is
 //    passing. A surface lying entirely below the vehicle's sphere cannot be hit by horizontal
-//    motion, only by descending: so for voxels more than below_start_m below the vehicle's
-//    centre the horizontal part of f_i is faded out (smoothly, to zero at below_end_m) while the
+//    motion, only by descending: so for voxels whose cube top lies more than below_start_m below
+//    the vehicle's centre the horizontal part of f_i is faded out (smoothly, to zero at below_end_m) while the
 //    vertical, upward part is kept in full. Defaults: start = vehicle radius + one voxel, end =
 //    start + 0.3 m. The roof still holds the vehicle off from below; it no longer kicks it
 //    sideways.
@@ -85,8 +92,8 @@ struct OnlineApfParams {
 struct OnlineRepulsion {
   Eigen::Vector3d raw = Eigen::Vector3d::Zero();       ///< shaped, unfiltered F_rep at q
   Eigen::Vector3d filtered = Eigen::Vector3d::Zero();  ///< after update()'s filter (= raw in query())
-  double min_eta_m = std::numeric_limits<double>::infinity();  ///< clearance to the nearest non-ground voxel
-  Eigen::Vector3d nearest_m = Eigen::Vector3d::Zero();  ///< that voxel's centre (kNearest: nearest cube point)
+  double min_eta_m = std::numeric_limits<double>::infinity();  ///< clearance to the nearest non-ground voxel cube
+  Eigen::Vector3d nearest_m = Eigen::Vector3d::Zero();  ///< the nearest point of that voxel's cube
   bool inside = false;                ///< q lies in an occupied voxel
   std::size_t voxels_in_range = 0;    ///< returned by the map query
   std::size_t voxels_used = 0;        ///< after the ground test
