@@ -26,3 +26,13 @@ endif()
 if(GEOFLIGHT_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+
+# ---- install (tests/install/install_consumer.cmake, label `install`) ----------------------
+# cmake --install into a scratch prefix, then configure, build and run examples/fixed_rate_loop
+# and two small consumers against that prefix alone; geoflight::core must need no FCL,
+# OctoMap or yaml-cpp header or include path.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+          -DBUILD_TYPE=$<CONFIG> -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer.cmake)
+set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 900 RUN_SERIAL TRUE)
