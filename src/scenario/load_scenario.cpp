@@ -435,6 +435,11 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   return parse(text.str(), path, overrides);
 }
 
+std::vector<std::string> accepted_keys() {
+  const auto& k = detail::accepted_keys();
+  return {k.begin(), k.end()};
+}
+
 std::string data_directory() {
   namespace fs = std::filesystem;
   if (const char* env = std::getenv("GEOFLIGHT_DATA_DIR"); env && fs::is_directory(env)) return env;

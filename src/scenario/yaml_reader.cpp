@@ -223,8 +223,10 @@ void Section::finish() const {
   for (const auto& kv : node_) {
     const std::string k = kv.first.as<std::string>();
     if (!used_.count(k)) {
-      throw ScenarioError(where(file_, kv.first) + ": key '" + full(k) + "': unknown key (check the spelling; " +
-                          "docs/scenario_reference.md lists every key)");
+      std::string known;
+      for (const auto& u : used_) known += (known.empty() ? "" : ", ") + u;
+      throw ScenarioError(where(file_, kv.first) + ": key '" + full(k) + "': unknown key, expected one of: " + known +
+                          " (docs/scenario_reference.md lists every key)");
     }
   }
 }

@@ -1,5 +1,6 @@
 #include "geoflight/sim/runner.hpp"
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -150,7 +151,8 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
   s.goals_total = static_cast<int>(sc.mission.goals.size());
   s.true_mass_kg = sc.plant.mass_kg;
   double err_sq_sum = 0.0, tail_err_sq = 0.0;
-  long long err_samples = 0, tail_samples = 0, control_cycles = 0, saturated_cycles = 0;
+  long long err_samples = 0, tail_samples = 0, control_cycles = 0, saturated_cycles = 0, timed_cycles = 0;
+  double min_attitude_cos = 1.0;  // cos of the largest attitude error, read as an angle at the end
   const long long tail_from = n_steps - static_cast<long long>(std::llround(2.0 / dt));
   double min_clearance = INFINITY, max_ad = 0.0;
   double control_time_s = 0.0;
@@ -190,17 +192,23 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
 
     // 2. Controller and allocation at their rates.
     if (k % inner_every == 0) {
-      const auto c0 = Clock::now();
-      if (k % outer_every == 0) ctrl.update_outer(x, ref);
-      const control::ControllerOutput& out = ctrl.update_inner(x);
+      // The clock is read on one cycle in 16: enough for the mean, cheap for the loop.
+      const bool timed = (control_cycles & 15) == 0;
+      const auto c0 = timed ? Clock::now() : Clock::time_point{};
+      const control::ControllerOutput& out =
+          k % outer_every == 0 ? ctrl.update(x, ref) : ctrl.update_inner(x);
       cmd = alloc.allocate(out.wrench);
-      control_time_s += std::chrono::duration<double>(Clock::now() - c0).count();
+      if (timed) {
+        control_time_s += std::chrono::duration<double>(Clock::now() - c0).count();
+        ++timed_cycles;
+      }
       ++control_cycles;
       saturated_cycles += cmd.saturated();
       s.max_thrust_N = std::max(s.max_thrust_N, out.wrench.u_T_N);
     }
 
     // 3. Plant.
+    const Eigen::Vector3d x_p = x.p;
     plant.step(cmd.speed_radps, disturbance);
     const RigidBodyState& xn = plant.state();
 
@@ -242,7 +250,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       if (goal_index == sc.mission.goals.size()) s.time_to_goal_s = t + dt;
       else if (plan.dynamic) plan.dynamic->set_goal(sc.mission.goals[goal_index]);
     }
-    const double e = (xn.p - ref.p).norm();
+    const double e = (x_p - ref.p).norm();  // the state the reference of time t was meant for
     err_sq_sum += e * e;
     ++err_samples;
     if (k >= tail_from) {
@@ -250,7 +258,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       ++tail_samples;
     }
     s.max_position_error_m = std::max(s.max_position_error_m, e);
-    s.max_attitude_error_rad = std::max(s.max_attitude_error_rad, math::rotation_angle_between(ctrl.output().R_d, xn.R));
+    min_attitude_cos = std::min(min_attitude_cos, 0.5 * (ctrl.output().R_d.cwiseProduct(xn.R).sum() - 1.0));  // tr(R_d^T R)
 
     // 6. Log.
     if ((k + 1) % log_every == 0) {
@@ -302,7 +310,8 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
   s.rms_position_error_m = err_samples ? std::sqrt(err_sq_sum / err_samples) : 0.0;
   s.steady_state_position_error_m = tail_samples ? std::sqrt(tail_err_sq / tail_samples) : s.rms_position_error_m;
   s.saturated_fraction = control_cycles ? static_cast<double>(saturated_cycles) / control_cycles : 0.0;
-  s.control_step_us = control_cycles ? 1e6 * control_time_s / control_cycles : 0.0;
+  s.control_step_us = timed_cycles ? 1e6 * control_time_s / timed_cycles : 0.0;
+  s.max_attitude_error_rad = std::acos(std::clamp(min_attitude_cos, -1.0, 1.0));
   if (has_obstacles) s.min_clearance_m = std::isfinite(min_clearance) ? min_clearance : 0.0;
   if (mass && mass->has_estimate()) s.estimated_mass_kg = mass->mass_kg();
   else if (mass) s.estimated_mass_kg = mass->raw_mass_kg();

@@ -50,14 +50,14 @@ inline DesiredAttitude desired_attitude(const Eigen::Vector3d& F, const Eigen::V
   const Eigen::Vector3d b1 = b2.u.cross(b3.u);
   const Eigen::Vector3d db1 = b2.du.cross(b3.u) + b2.u.cross(b3.du);
   const Eigen::Vector3d ddb1 = b2.ddu.cross(b3.u) + 2.0 * b2.du.cross(b3.du) + b2.u.cross(b3.ddu);
-
-  Eigen::Matrix3d dRd, ddRd;
-  out.R_d << b1, b2.u, b3.u;
-  dRd << db1, b2.du, b3.du;
-  ddRd << ddb1, b2.ddu, b3.ddu;
-  out.omega_d = math::vee(out.R_d.transpose() * dRd);
-  const Eigen::Matrix3d W = math::hat(out.omega_d);
-  out.omega_dot_d = math::vee(out.R_d.transpose() * ddRd - W * W);
+  out.R_d.col(0) = b1;
+  out.R_d.col(1) = b2.u;
+  out.R_d.col(2) = b3.u;
+  // omega_d = vee(R_d^T R_d'): R_d^T R_d' is skew, so each component is one dot product.
+  out.omega_d = Eigen::Vector3d(b3.u.dot(b2.du), b1.dot(b3.du), b2.u.dot(db1));
+  // omega_dot_d = vee(R_d^T R_d'') (the S(omega_d)^2 part is symmetric and drops out).
+  out.omega_dot_d = 0.5 * Eigen::Vector3d(b3.u.dot(b2.ddu) - b2.u.dot(b3.ddu), b1.dot(b3.ddu) - b3.u.dot(ddb1),
+                                          b2.u.dot(ddb1) - b1.dot(b2.ddu));
   return out;
 }
 

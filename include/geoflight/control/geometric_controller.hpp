@@ -95,6 +95,7 @@ class GeometricController {
     if (!(params_.thrust_max_N > params_.thrust_min_N))
       throw std::invalid_argument("controller: thrust_max_N must exceed thrust_min_N");
     last_.wrench.u_T_N = std::clamp(m_ * g_, params_.thrust_min_N, params_.thrust_max_N);
+    tan_max_tilt_ = std::tan(params_.max_tilt_rad);
     const Eigen::Matrix4d A = model::allocation_matrix(nominal);
     for (int k = 0; k < 3; ++k) {
       tau_max_(k) = 0.0;
@@ -118,9 +119,17 @@ class GeometricController {
   double mass_kg() const noexcept { return m_; }
 
   /// Outer loop (eqs. 9, 11, 12, 8): thrust vector, R_d and its feed-forward rates.
-  void update_outer(const sim::RigidBodyState& x, const trajectory::FlatReference& ref_in) noexcept {
+  void update_outer(const sim::RigidBodyState& x, const trajectory::FlatReference& ref) noexcept {
+    outer(x, ref, state_finite(x));
+  }
+
+  /// Inner loop (eqs. 10, 11, 13): u_T along the current attitude, and the torque.
+  const ControllerOutput& update_inner(const sim::RigidBodyState& x) noexcept { return inner(x, state_finite(x)); }
+
+ private:
+  void outer(const sim::RigidBodyState& x, const trajectory::FlatReference& ref_in, bool state_valid) noexcept {
     outer_status_ = kStatusOk;
-    if (!state_finite(x)) {
+    if (!state_valid) {
       outer_status_ |= kStatusNonfiniteState;
       return;  // keep the last F_d and R_d
     }
@@ -169,7 +178,7 @@ class GeometricController {
       F.z() = min_vertical;
       outer_status_ |= kStatusTiltLimited;
     }
-    const double max_horizontal = F.z() * std::tan(params_.max_tilt_rad);
+    const double max_horizontal = F.z() * tan_max_tilt_;
     const double horizontal = F.head<2>().norm();
     if (horizontal > max_horizontal) {
       F.head<2>() *= max_horizontal / horizontal;
@@ -206,10 +215,9 @@ class GeometricController {
     last_.omega_dot_d = att.omega_dot_d;
   }
 
-  /// Inner loop (eqs. 10, 11, 13): u_T along the current attitude, and the torque.
-  const ControllerOutput& update_inner(const sim::RigidBodyState& x) noexcept {
+  const ControllerOutput& inner(const sim::RigidBodyState& x, bool state_valid) noexcept {
     std::uint32_t status = outer_status_;
-    if (!state_finite(x)) {
+    if (!state_valid) {
       last_.status = status | kStatusNonfiniteState;
       return last_;  // hold the last finite command
     }
@@ -241,6 +249,7 @@ class GeometricController {
     return last_;
   }
 
+ public:
   /// Attitude mode: the inner loop alone, tracking a given R_d(t) with its rates (in the R_d
   /// frame) and a thrust magnitude u_T along the current z_b.
   const ControllerOutput& update_attitude(const sim::RigidBodyState& x, const Eigen::Matrix3d& R_d,
@@ -260,8 +269,9 @@ class GeometricController {
 
   /// Both loops in one call, for a controller run at a single rate.
   const ControllerOutput& update(const sim::RigidBodyState& x, const trajectory::FlatReference& ref) noexcept {
-    update_outer(x, ref);
-    return update_inner(x);
+    const bool valid = state_finite(x);
+    outer(x, ref, valid);
+    return inner(x, valid);
   }
 
   const ControllerOutput& output() const noexcept { return last_; }
@@ -270,8 +280,9 @@ class GeometricController {
  private:
   /// Finite, and R a rotation: anything else is a corrupted state, not a flight condition.
   static bool state_finite(const sim::RigidBodyState& x) noexcept {
-    return x.p.allFinite() && x.v.allFinite() && x.R.allFinite() && x.omega.allFinite() &&
-           math::orthogonality_error(x.R) < 1e-3 && x.R.determinant() > 0.0;
+    if (!(x.p.allFinite() && x.v.allFinite() && x.R.allFinite() && x.omega.allFinite())) return false;
+    const Eigen::Matrix3d E = x.R.transpose() * x.R - Eigen::Matrix3d::Identity();
+    return E.squaredNorm() < 1e-6 && x.R.determinant() > 0.0;
   }
 
   static bool reference_finite(const trajectory::FlatReference& r) noexcept {
@@ -304,6 +315,7 @@ class GeometricController {
   Eigen::Vector3d f_e_hat_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d tau_e_hat_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d tau_max_ = Eigen::Vector3d::Zero();
+  double tan_max_tilt_ = 1.0;
   ControllerOutput last_;
   trajectory::FlatReference last_ref_{};
   bool have_ref_ = false;

@@ -1,12 +1,23 @@
 #pragma once
 // log.csv: one header row with SI units in the column names, then one row per log sample.
-// Numbers are written with std::to_chars (shortest round-trip form): fast and exact.
+// Numbers are written with 10 significant digits by a small formatter of our own: the
+// shortest-round-trip std::to_chars cost ~500 instructions a number, a third of a whole
+// free_flight run.
 
-#include <charconv>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
 namespace geoflight::io {
+
+/// Writes v with 10 significant digits (trailing zeros dropped), fixed notation for
+/// 1e-4 <= |v| < 1e10 and d.ddde+XX otherwise; "nan", "inf", "-inf". Returns the end.
+char* format_number(char* out, double v) noexcept;
 
 class CsvLog {
  public:
@@ -16,15 +27,20 @@ class CsvLog {
   }
   void reserve_rows(std::size_t rows) { text_.reserve(text_.size() + rows * columns_.size() * 14); }
 
-  /// Appends one row; `values` must hold one number per column.
+  /// Appends one row; `values` must hold one number per column. Formats straight into the
+  /// text's storage (a number takes at most 32 characters).
   void row(const double* values, std::size_t n) {
-    char buf[32];
+    const std::size_t used = text_.size();
+    if (text_.capacity() < used + 33 * n + 1) text_.reserve(2 * (used + 33 * n + 1));
+    text_.resize(used + 33 * n + 1);
+    char* const begin = &text_[used];
+    char* p = begin;
     for (std::size_t i = 0; i < n; ++i) {
-      if (i) text_ += ',';
-      const auto r = std::to_chars(buf, buf + sizeof buf, values[i]);
-      text_.append(buf, r.ptr);
+      if (i) *p++ = ',';
+      p = format_number(p, values[i]);
     }
-    text_ += '\n';
+    *p++ = '\n';
+    text_.resize(used + static_cast<std::size_t>(p - begin));
     ++rows_;
   }
 
@@ -37,5 +53,87 @@ class CsvLog {
   std::string text_;
   std::size_t rows_ = 0;
 };
+
+namespace detail {
+struct Pow10 {
+  std::array<double, 660> table{};  // 10^k for k in [-330, 329]
+  Pow10() {
+    for (int k = -330; k < 330; ++k) table[k + 330] = std::pow(10.0, k);
+  }
+  double operator()(int k) const noexcept { return table[std::clamp(k, -330, 329) + 330]; }
+};
+inline const Pow10& pow10() {
+  static const Pow10 p;
+  return p;
+}
+}  // namespace detail
+
+inline char* format_number(char* p, double v) noexcept {
+  if (std::isnan(v)) {
+    *p++ = 'n', *p++ = 'a', *p++ = 'n';
+    return p;
+  }
+  if (v < 0.0) *p++ = '-', v = -v;
+  if (std::isinf(v)) {
+    *p++ = 'i', *p++ = 'n', *p++ = 'f';
+    return p;
+  }
+  if (v == 0.0) {
+    *p++ = '0';
+    return p;
+  }
+  if (v < 1e-280 || v > 1e280) return p + std::snprintf(p, 24, "%.9e", v);  // beyond the table
+  constexpr int kDigits = 10;
+  constexpr std::int64_t kLow = 1000000000LL, kHigh = 10000000000LL;  // 10^(kDigits-1), 10^kDigits
+  const detail::Pow10& pw = detail::pow10();
+  // Decimal exponent from the binary one (log10(2) ~ 78913 / 2^18), corrected by one compare.
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  const int e2 = static_cast<int>((bits >> 52) & 0x7ff) - 1023;
+  int e = (e2 * 78913) >> 18;
+  std::int64_t m = static_cast<std::int64_t>(v * pw(kDigits - 1 - e) + 0.5);
+  if (m >= kHigh) m = static_cast<std::int64_t>(v * pw(kDigits - 2 - e) + 0.5), ++e;
+  if (m < kLow) m = static_cast<std::int64_t>(v * pw(kDigits - e) + 0.5), --e;
+  if (m >= kHigh) m /= 10, ++e;  // rounding carried into an eleventh digit
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  char digits[kDigits];
+  for (int i = kDigits - 2; i >= 0; i -= 2) {
+    const int pair = static_cast<int>(m % 100);
+    m /= 100;
+    digits[i] = kPairs[2 * pair];
+    digits[i + 1] = kPairs[2 * pair + 1];
+  }
+  int nd = kDigits;
+  while (nd > 1 && digits[nd - 1] == '0') --nd;
+  if (e >= -4 && e < kDigits) {
+    if (e < 0) {
+      *p++ = '0', *p++ = '.';
+      for (int i = -1; i > e; --i) *p++ = '0';
+      for (int i = 0; i < nd; ++i) *p++ = digits[i];
+    } else {
+      for (int i = 0; i <= e; ++i) *p++ = i < nd ? digits[i] : '0';
+      if (nd > e + 1) {
+        *p++ = '.';
+        for (int i = e + 1; i < nd; ++i) *p++ = digits[i];
+      }
+    }
+    return p;
+  }
+  *p++ = digits[0];
+  if (nd > 1) {
+    *p++ = '.';
+    for (int i = 1; i < nd; ++i) *p++ = digits[i];
+  }
+  *p++ = 'e';
+  if (e < 0) *p++ = '-', e = -e;
+  else *p++ = '+';
+  if (e >= 100) *p++ = static_cast<char>('0' + e / 100);
+  *p++ = static_cast<char>('0' + (e / 10) % 10);
+  *p++ = static_cast<char>('0' + e % 10);
+  return p;
+}
 
 }  // namespace geoflight::io

@@ -13,13 +13,13 @@ struct UnitVectorDerivatives {
 inline UnitVectorDerivatives normalize_with_derivatives(const Eigen::Vector3d& x,
                                                         const Eigen::Vector3d& dx,
                                                         const Eigen::Vector3d& ddx) noexcept {
-  const double n = x.norm();
-  const Eigen::Vector3d u = x / n;
+  const double inv_n = 1.0 / x.norm();
+  const Eigen::Vector3d u = x * inv_n;
   // d/dt (x/|x|) = (I - u u^T) dx / |x|
-  const Eigen::Vector3d du = (dx - u * u.dot(dx)) / n;
-  // Differentiating again: ddu = (ddx - u (u.ddx) - du (u.dx) - u (du.dx)) / n - du (u.dx) / n
   const double udx = u.dot(dx);
-  const Eigen::Vector3d ddu = (ddx - u * u.dot(ddx) - du * udx - u * du.dot(dx)) / n - du * (udx / n);
+  const Eigen::Vector3d du = (dx - u * udx) * inv_n;
+  // Differentiating again: ddu = (ddx - u (u.ddx) - du (u.dx) - u (du.dx)) / n - du (u.dx) / n
+  const Eigen::Vector3d ddu = (ddx - u * u.dot(ddx) - u * du.dot(dx) - 2.0 * udx * du) * inv_n;
   return {u, du, ddu};
 }
 

@@ -69,32 +69,34 @@ class Allocator {
       }
     }
     RotorVector w2 = A_inv_ * Eigen::Vector4d(d.tau_Nm.x(), d.tau_Nm.y(), d.tau_Nm.z(), d.u_T_N);
-    if (!((w2.array() >= w2_min_.array()).all() && (w2.array() <= w2_max_.array()).all())) {
-      const RotorVector d_rp = A_inv_.col(0) * d.tau_Nm.x() + A_inv_.col(1) * d.tau_Nm.y();
-      const RotorVector d_y = A_inv_.col(2) * d.tau_Nm.z();
-      // 1. Roll/pitch: the largest fraction s for which some total thrust keeps every rotor in range.
-      double u_lo = 0.0, u_hi = 0.0;
-      const double s = roll_pitch_fraction(d_rp, u_lo, u_hi);
-      // 2. Thrust: the feasible value nearest the demand.
-      const double u = std::clamp(d.u_T_N, u_lo, u_hi);
-      // 3. Yaw: what authority is left.
-      const RotorVector x = u * per_newton_ + s * d_rp;
-      const double y = feasible_fraction(x, d_y);
-      out.roll_pitch_limited = s < 1.0 && (d.tau_Nm.x() != 0.0 || d.tau_Nm.y() != 0.0);
-      out.thrust_limited = u != d.u_T_N;
-      out.yaw_limited = y < 1.0 && d.tau_Nm.z() != 0.0;
-      w2 = x + y * d_y;
-      if (!w2.allFinite()) {  // overflow from an absurd demand: thrust alone
-        w2 = std::clamp(d.u_T_N, thrust_min_N_, thrust_max_N_) * per_newton_;
-        out.roll_pitch_limited = out.yaw_limited = true;
-      }
+    if ((w2.array() >= w2_min_.array()).all() && (w2.array() <= w2_max_.array()).all()) {
+      // Feasible: exact, nothing lost (the common case; no forward map needed).
+      out.speed_radps = w2.cwiseSqrt();
+      out.achieved = d;
+      mark_saturated(w2, out);
+      return out;
     }
-    for (int i = 0; i < kRotors; ++i) {
-      const double c = std::clamp(w2(i), w2_min_(i), w2_max_(i));  // round-off only
-      out.speed_radps(i) = std::sqrt(c);
-      if (c <= w2_min_(i) * (1.0 + 1e-12) || c >= w2_max_(i) * (1.0 - 1e-12))
-        out.saturated_rotors |= static_cast<std::uint8_t>(1u << i);
+    const RotorVector d_rp = A_inv_.col(0) * d.tau_Nm.x() + A_inv_.col(1) * d.tau_Nm.y();
+    const RotorVector d_y = A_inv_.col(2) * d.tau_Nm.z();
+    // 1. Roll/pitch: the largest fraction s for which some total thrust keeps every rotor in range.
+    double u_lo = 0.0, u_hi = 0.0;
+    const double s = roll_pitch_fraction(d_rp, u_lo, u_hi);
+    // 2. Thrust: the feasible value nearest the demand.
+    const double u = std::clamp(d.u_T_N, u_lo, u_hi);
+    // 3. Yaw: what authority is left.
+    const RotorVector x = u * per_newton_ + s * d_rp;
+    const double y = feasible_fraction(x, d_y);
+    out.roll_pitch_limited = s < 1.0 && (d.tau_Nm.x() != 0.0 || d.tau_Nm.y() != 0.0);
+    out.thrust_limited = u != d.u_T_N;
+    out.yaw_limited = y < 1.0 && d.tau_Nm.z() != 0.0;
+    w2 = x + y * d_y;
+    if (!w2.allFinite()) {  // overflow from an absurd demand: thrust alone
+      w2 = std::clamp(d.u_T_N, thrust_min_N_, thrust_max_N_) * per_newton_;
+      out.roll_pitch_limited = out.yaw_limited = true;
     }
+    w2 = w2.cwiseMax(w2_min_).cwiseMin(w2_max_);  // round-off only
+    out.speed_radps = w2.cwiseSqrt();
+    mark_saturated(w2, out);
     out.achieved = wrench_from_speeds(out.speed_radps);
     out.unallocated.u_T_N = d.u_T_N - out.achieved.u_T_N;
     out.unallocated.tau_Nm = d.tau_Nm - out.achieved.tau_Nm;
@@ -112,6 +114,12 @@ class Allocator {
   double thrust_max_N() const noexcept { return thrust_max_N_; }
 
  private:
+  void mark_saturated(const RotorVector& w2, AllocationResult& out) const noexcept {
+    for (int i = 0; i < kRotors; ++i)
+      if (w2(i) <= w2_min_(i) * (1.0 + 1e-12) || w2(i) >= w2_max_(i) * (1.0 - 1e-12))
+        out.saturated_rotors |= static_cast<std::uint8_t>(1u << i);
+  }
+
   /// Largest s in [0, 1] such that some thrust u puts w2_min <= u c + s d <= w2_max (c =
   /// per_newton_ > 0), with the interval [u_lo, u_hi] of such thrusts at that s. Exact: each
   /// rotor bounds u from both sides, and every (lower i, upper j) pair bounds s linearly.

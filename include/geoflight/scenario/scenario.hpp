@@ -85,6 +85,11 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& label,
 /// the source tree, then of the install. Returns the path to open.
 std::string resolve_scenario_path(const std::string& name_or_path);
 
+/// Every key path the loader has read so far in this process, list indices written "[]"
+/// (e.g. "mission.waypoints[].t_s"). After loading every file under data/ it is the set of
+/// keys the docs must describe.
+std::vector<std::string> accepted_keys();
+
 /// The data directory holding scenarios and meshes (source tree first, then install).
 std::string data_directory();
 

@@ -88,7 +88,7 @@ class QuadrotorSim {
     x_.R += w * (k1.R + 2.0 * k2.R + 2.0 * k3.R + k4.R);
     x_.omega += w * (k1.omega + 2.0 * k2.omega + 2.0 * k3.omega + k4.omega);
     x_.rotor_speed_radps += w * (k1.rotor + 2.0 * k2.rotor + 2.0 * k3.rotor + k4.rotor);
-    x_.R = math::project_to_so3(x_.R);
+    x_.R = math::project_to_so3(x_.R, 1);  // R starts each step on SO(3): one iteration squares an O(dt^5) defect
     t_ += h;
     apply_ground();
   }

@@ -1,0 +1,104 @@
+// Bad scenario files: every error class gives exit code 2 and a message naming the file,
+// line, column and key.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include "geoflight/scenario/scenario.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+
+const char* kGood = R"(frame: NED
+vehicle:
+  mass_kg: 1.52
+controller:
+  K_p: [6, 6, 6]
+simulator:
+  duration_s: 1
+mission:
+  type: waypoints
+  waypoints:
+    - {t_s: 0, position_m: [0, 0, 0]}
+    - {t_s: 1, position_m: [0, 0, -1]}
+)";
+
+struct Result {
+  int exit_code;
+  std::string err;
+};
+
+Result run_uav_sim(const std::string& yaml, const std::string& extra = "") {
+  const fs::path dir = fs::temp_directory_path() / ("geoflight_err_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / "bad.yaml";
+  std::ofstream(file) << yaml;
+  const std::string cmd = std::string(GEOFLIGHT_UAV_SIM) + " --quiet --scenario " + file.string() + " --out " +
+                          (dir / "out").string() + " " + extra + " 2>" + (dir / "err.txt").string();
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(dir / "err.txt");
+  std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, err};
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+}  // namespace
+
+TEST(ScenarioErrors, TheGoodFileFlies) {
+  const Result r = run_uav_sim(kGood);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(ScenarioErrors, EachErrorClassNamesFileLineColumnAndKey) {
+  struct Case {
+    const char* what;
+    std::string yaml;
+    std::string key;
+    int line;
+  };
+  const std::vector<Case> cases = {
+      {"unknown key", replace(kGood, "  mass_kg: 1.52", "  mass_kgg: 1.52"), "vehicle.mass_kgg", 3},
+      {"wrong type", replace(kGood, "mass_kg: 1.52", "mass_kg: heavy"), "vehicle.mass_kg", 3},
+      {"wrong type (list)", replace(kGood, "K_p: [6, 6, 6]", "K_p: 6"), "controller.K_p", 5},
+      {"list length", replace(kGood, "K_p: [6, 6, 6]", "K_p: [6, 6]"), "controller.K_p", 5},
+      {"out of range", replace(kGood, "mass_kg: 1.52", "mass_kg: -1"), "vehicle.mass_kg", 3},
+      {"non-finite", replace(kGood, "mass_kg: 1.52", "mass_kg: .nan"), "vehicle.mass_kg", 3},
+      {"missing required", replace(kGood, "  type: waypoints\n", ""), "mission.type", 9},
+      {"missing frame", replace(kGood, "frame: NED\n", ""), "frame", 1},
+      {"wrong frame", replace(kGood, "frame: NED", "frame: ENU"), "frame", 1},
+      {"bad choice", replace(kGood, "type: waypoints", "type: teleport"), "mission.type", 9},
+      {"waypoint time order", replace(kGood, "{t_s: 1,", "{t_s: 0,"), "mission.waypoints[1].t_s", 12},
+      {"start below ground", std::string(kGood) + "start:\n  position_m: [0, 0, 3]\n", "start.position_m", 14},
+  };
+  for (const Case& c : cases) {
+    const Result r = run_uav_sim(c.yaml);
+    EXPECT_EQ(r.exit_code, 2) << c.what << ": " << r.err;
+    EXPECT_NE(r.err.find("bad.yaml:" + std::to_string(c.line) + ":"), std::string::npos) << c.what << ": " << r.err;
+    EXPECT_NE(r.err.find("'" + c.key + "'"), std::string::npos) << c.what << ": " << r.err;
+    EXPECT_NE(r.err.find("expected"), std::string::npos) << c.what << ": " << r.err;
+  }
+}
+
+TEST(ScenarioErrors, BrokenYamlAndMissingFilesAreBadInput) {
+  EXPECT_EQ(run_uav_sim("frame: NED\nmission: [unclosed\n").exit_code, 2);
+  const Result r = run_uav_sim(kGood, "--set controller.K_pp=[1,1,1]");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("'controller.K_pp'"), std::string::npos) << r.err;
+  const int status = std::system((std::string(GEOFLIGHT_UAV_SIM) + " --quiet --scenario /nonexistent.yaml 2>/dev/null").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+}
+
+TEST(ScenarioErrors, BareNamesAreFoundInTheDataDirectory) {
+  const std::string p = geoflight::scenario::resolve_scenario_path("free_flight.yaml");
+  EXPECT_TRUE(fs::exists(p)) << p;
+}

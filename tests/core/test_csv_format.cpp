@@ -1,0 +1,43 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <string>
+
+#include "geoflight/io/csv_log.hpp"
+
+namespace {
+std::string fmt(double v) {
+  char buf[64];
+  char* e = geoflight::io::format_number(buf, v);
+  return std::string(buf, e);
+}
+}  // namespace
+
+TEST(CsvFormat, SimpleValuesReadAsWritten) {
+  EXPECT_EQ(fmt(0.0), "0");
+  EXPECT_EQ(fmt(1.0), "1");
+  EXPECT_EQ(fmt(-2.5), "-2.5");
+  EXPECT_EQ(fmt(0.01), "0.01");
+  EXPECT_EQ(fmt(9.81), "9.81");
+  EXPECT_EQ(fmt(838.0), "838");
+  EXPECT_EQ(fmt(123456.789), "123456.789");
+  EXPECT_EQ(fmt(1e-5), "1e-05");
+  EXPECT_EQ(fmt(3.5653099925602916e-09), "3.565309993e-09");
+  EXPECT_EQ(fmt(std::nan("")), "nan");
+  EXPECT_EQ(fmt(-INFINITY), "-inf");
+}
+
+TEST(CsvFormat, TenSignificantDigitsOverTheWholeRange) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> exponent(-300, 300);
+  for (int i = 0; i < 200000; ++i) {
+    const double v = (i % 2 ? 1 : -1) * std::pow(10.0, exponent(rng));
+    const std::string s = fmt(v);
+    char* end = nullptr;
+    const double back = std::strtod(s.c_str(), &end);
+    ASSERT_EQ(end, s.c_str() + s.size()) << s;
+    ASSERT_LE(std::abs(back - v), 5.000001e-10 * std::abs(v)) << s << " for " << v;
+  }
+}

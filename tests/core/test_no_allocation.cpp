@@ -1,0 +1,115 @@
+// The loop's step calls must not touch the heap. Every operator new (and, outside the
+// sanitizers, which own malloc, every malloc) in this test binary is counted; the counter must
+// not move across the step calls.
+
+#include <gtest/gtest.h>
+
+// This file is the allocator: new forwards to malloc and delete to free, on purpose.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "geoflight/control/geometric_controller.hpp"
+#include "geoflight/estimation/wrench_estimator.hpp"
+#include "geoflight/model/allocation.hpp"
+#include "geoflight/planning/apf.hpp"
+#include "geoflight/sim/disturbance.hpp"
+#include "geoflight/sim/quadrotor_sim.hpp"
+#include "geoflight/trajectory/min_jerk.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  ++g_allocations;
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+#if !defined(__SANITIZE_ADDRESS__) && defined(__GLIBC__)
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* __libc_calloc(std::size_t, std::size_t);
+extern "C" void* __libc_realloc(void*, std::size_t);
+extern "C" void* malloc(std::size_t n) {
+  ++g_allocations;
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(std::size_t a, std::size_t b) {
+  ++g_allocations;
+  return __libc_calloc(a, b);
+}
+extern "C" void* realloc(void* p, std::size_t n) {
+  ++g_allocations;
+  return __libc_realloc(p, n);
+}
+#endif
+
+using namespace geoflight;
+
+TEST(NoAllocation, LoopStepCallsDoNotTouchTheHeap) {
+  // Set-up may allocate.
+  const model::QuadrotorParams v = model::ardrone();
+  control::GeometricController ctrl(v, control::ControllerParams{});
+  const model::Allocator alloc(v);
+  sim::QuadrotorSim plant(v, sim::SimParams{});
+  sim::Disturbances dist;
+  sim::DisturbanceTerm wind;
+  wind.kind = sim::DisturbanceTerm::Kind::kWindDrag;
+  wind.wind_mps = Eigen::Vector3d(2, 0, 0);
+  wind.drag_coefficient_Ns2pm2 = 0.1;
+  dist.add(wind);
+  const trajectory::MinJerkTrajectory traj({0.0, 5.0, 10.0},
+                                           {Eigen::Vector3d::Zero(), Eigen::Vector3d(3, 1, -4), Eigen::Vector3d(5, 5, -5)},
+                                           {0.0, 0.5, 1.0});
+  estimation::WrenchEstimatorParams ep;
+  ep.mass_kg = v.mass_kg;
+  ep.inertia_kgm2 = v.inertia_kgm2;
+  ep.order = 4;
+  ep.cutoff_radps = 8.0;
+  estimation::WrenchEstimator est(ep);
+  planning::ApfParams apf;
+  const Eigen::Vector3d obstacle(2.0, 1.0, -2.0);
+  auto source = [&](const Eigen::Vector3d& q, planning::RepulsionAccumulator& acc) noexcept {
+    planning::ObstacleInfluence o;
+    o.eta_m = (q - obstacle).norm();
+    o.nearest_m = obstacle;
+    acc.add(o);
+  };
+
+  const long before = g_allocations.load();
+  double sink = 0.0;
+  for (int k = 0; k < 5000; ++k) {
+    const trajectory::FlatReference ref = traj.evaluate(k * 1e-3);
+    const control::ControllerOutput& out = ctrl.update(plant.state(), ref);
+    const model::AllocationResult cmd = alloc.allocate(out.wrench);
+    plant.step(cmd.speed_radps, dist);
+    estimation::WrenchEstimatorInput in;
+    in.velocity_world_mps = plant.state().v;
+    in.omega_body_radps = plant.state().omega;
+    in.R_body_to_world = plant.state().R;
+    in.thrust_N = cmd.achieved.u_T_N;
+    in.torque_body_Nm = cmd.achieved.tau_Nm;
+    est.step(in, 1e-3);
+    const planning::ApfForce F = planning::total_force(plant.state().p, Eigen::Vector3d(5, 5, -5), apf, source);
+    sink += F.total.x() + est.force_world_N().z();
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(sink));
+  // The counter does count: a std::vector must register.
+  const long probe = g_allocations.load();
+  std::vector<double> v_probe(100);
+  EXPECT_GT(g_allocations.load(), probe);
+}
