@@ -123,7 +123,7 @@ disturbances:
   - {type: constant, start_s: 1, end_s: 2, force_N: [0.1, 0, 0], torque_Nm: [0, 0, 0.01]}
   - {type: sinusoid, force_N: [0, 0.1, 0], frequency_hz: 0.5, phase_deg: 90}
   - {type: wind_drag, wind_mps: [2, 0, 0], drag_coefficient_Ns2pm2: 0.05}
-estimator: {enabled: true, order: 2, cutoff_radps: 8, compensate: true, adapt_mass: true}
+estimator: {enabled: true, order: 2, cutoff_radps: 8, compensate: true, adapt_mass: false}
 log: {rate_hz: 50}
 )";
 
