@@ -434,20 +434,25 @@ def fig_path_3d(log, out, tag, obstacles, goals, start):
 
 def fig_top_view(log, out, tag, obstacles, goals, start, log_dir):
     fig, ax = plt.subplots(figsize=(9, 8))
+    ext = obstacle_extent(obstacles)
+    span_pts = np.vstack([np.column_stack([log["p_x_m"], log["p_y_m"]]), ext[:, :2]]) if len(ext) else None
+    view_span = np.max(np.ptp(span_pts, axis=0)) if span_pts is not None else 1.0
     for o in obstacles:  # opaque footprints, labelled with the height of their top
         if o["kind"] == "cylinder":
             ax.add_patch(Circle((o["y"], o["x"]), o["r"], facecolor=OBSTACLE_COLOR, edgecolor=OBSTACLE_EDGE))
-            ctr, top = (o["x"], o["y"]), -(o["base_z"] - o["h"])
+            ctr, top, size = (o["x"], o["y"]), -(o["base_z"] - o["h"]), 2 * o["r"]
         elif o["kind"] == "box":
             c = o["corners"]
             ax.add_patch(Polygon(convex_hull(c[:, [1, 0]]), facecolor=OBSTACLE_COLOR, edgecolor=OBSTACLE_EDGE))
-            ctr, top = c.mean(axis=0), -c[:, 2].min()
+            ctr, top, size = c.mean(axis=0), -c[:, 2].min(), np.max(np.ptp(c[:, :2], axis=0))
         else:
             v, t = o["vertices"], o["triangles"]
             polys = [[(v[i][1], v[i][0]) for i in tri] for tri in t]
             ax.add_collection(PolyCollection(polys, facecolors=OBSTACLE_COLOR, edgecolors=OBSTACLE_COLOR,
                                              linewidths=0.5))
-            ctr, top = 0.5 * (v.min(axis=0) + v.max(axis=0)), -v[:, 2].min()
+            ctr, top, size = 0.5 * (v.min(axis=0) + v.max(axis=0)), -v[:, 2].min(), np.max(np.ptp(v[:, :2], axis=0))
+        if size < 0.06 * view_span:  # small ones (parking blocks) would only crowd the view
+            continue
         ax.annotate(f"{o['name']}\ntop {top:.1f} m", (ctr[1], ctr[0]), fontsize=7, ha="center", va="center")
     for fname, label, color in (("map_voxels.csv", "map voxels", "tab:purple"),
                                 ("lidar_hits.csv", "lidar hits", "tab:cyan")):
