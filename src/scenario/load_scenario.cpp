@@ -348,6 +348,8 @@ Scenario read(const YAML::Node& root, const std::string& file) {
     sc.estimator.cutoff_radps = e.number_or("cutoff_radps", sc.estimator.cutoff_radps, 1e-3, 1e4);
     sc.estimator.compensate = e.boolean_or("compensate", false);
     sc.estimator.adapt_mass = e.boolean_or("adapt_mass", false);
+    if (sc.estimator.compensate && sc.estimator.adapt_mass)  // both would correct the weight twice
+      e.fail("adapt_mass", "false when compensate is true (the force estimate already carries the mass error)");
     e.finish();
   }
   if (top.has("log")) {

@@ -104,8 +104,8 @@ class GeometricController {
     }
   }
 
-  /// Disturbance compensation (beyond the paper): the estimated external force (world) is
-  /// subtracted from the thrust vector and the estimated torque (body) from tau.
+  /// Disturbance compensation (beyond the paper). With m v' = m g e3 - F + f_e, the thrust
+  /// vector F_d gains +f_e_hat (world) so that f_e cancels; tau loses tau_e_hat (body).
   void set_compensation(const Eigen::Vector3d& f_e_hat_N, const Eigen::Vector3d& tau_e_hat_Nm) noexcept {
     if (f_e_hat_N.allFinite() && tau_e_hat_Nm.allFinite()) {
       f_e_hat_ = f_e_hat_N;
@@ -157,7 +157,7 @@ class GeometricController {
       outer_status_ |= kStatusVelocityErrorSaturated;
     }
     // F_d = -A (eq. 11-12), with the estimated external force compensated.
-    Eigen::Vector3d F = k.K_v.cwiseProduct(r + e_v) + m_ * g_ * e3 - m_ * ref.a - f_e_hat_;
+    Eigen::Vector3d F = k.K_v.cwiseProduct(r + e_v) + m_ * g_ * e3 - m_ * ref.a + f_e_hat_;
     // Its derivatives for omega_d: the acceleration error comes from the model with the last
     // thrust command; the second derivative keeps the reference snap and the K_p term.
     if (!F.allFinite()) {  // overflow from an absurd (if finite) state or reference
