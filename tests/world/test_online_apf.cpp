@@ -60,8 +60,10 @@ struct Rig {
   OccupancyMap map;
   Scan scan;
 
-  Rig(const std::string& obstacles_file, const OccupancyMapParams& mp = {}) : map(mp) {
-    for (const gw::Obstacle& o : load_obstacles(obstacles_file)) world.add(o);
+  explicit Rig(const std::string& obstacles_file, const OccupancyMapParams& mp = {})
+      : Rig(load_obstacles(obstacles_file), mp) {}
+  Rig(const std::vector<gw::Obstacle>& obstacles, const OccupancyMapParams& mp = {}) : map(mp) {
+    for (const gw::Obstacle& o : obstacles) world.add(o);
     std::vector<gw::TriangleMesh> meshes = world.triangle_meshes(1e-3);
     meshes.push_back(ground_quad(200.0));
     lidar = std::make_unique<LidarScanner>(meshes, LidarParams::paper_planar());
@@ -194,10 +196,37 @@ TEST(OnlineApf, CityWithTheEscapeReachesEveryGoal) {
   Rig rig("worlds/city_obstacles.yaml");
   FlightOptions o = city_options();
   o.escape = true;
-  const FlightResult r = fly(rig, {0, 0, -1}, kCityGoals, o);
-  EXPECT_EQ(r.goals_reached, 3) << "ended at " << r.end.transpose() << " t " << r.t_s;
+  // The paper's whole mission: take off from the ground to 1 m, then the three goals.
+  std::vector<Eigen::Vector3d> goals = {{0, 0, -1}};
+  goals.insert(goals.end(), kCityGoals.begin(), kCityGoals.end());
+  const FlightResult r = fly(rig, {0, 0, 0}, goals, o);
+  EXPECT_EQ(r.goals_reached, 4) << "ended at " << r.end.transpose() << " t " << r.t_s;
   EXPECT_GE(r.escaped, 1);
   EXPECT_GT(r.min_true_clearance_m, 0.0);
   std::printf("city escape: t %.1f s, %d escaped, min true clearance %.3f m, max |F_rep| %.3f, voxels in range %zu\n",
               r.t_s, r.escaped, r.min_true_clearance_m, r.max_rep, r.max_voxels_in_range);
+}
+
+// The paper's spikes (section VII-B, fig. 36): climbing over obs_1 toward the high goal with
+// the attitude oscillating (0.1 rad), so that the tilted lidar maps the top and sides of the
+// cylinders in bursts. Measured per planner step: without the low-pass, newly mapped close voxels
+// make F_rep jump; the 50 ms low-pass takes the jumps out at no cost in clearance or time. (In
+// this architecture points do not flicker from scan to scan as the authors' did: the map keeps
+// them; the sideways kick from a top seen below is covered in test_online_apf_source.cpp.)
+TEST(OnlineApf, LowPassTakesTheSpikesOutOfTheClimb) {
+  FlightResult r[2];
+  for (int filtered = 0; filtered < 2; ++filtered) {
+    Rig rig("worlds/gazebo_obstacles.yaml");
+    FlightOptions o = gazebo_options();
+    o.wobble_rad = 0.1;
+    o.online.smoothing_time_constant_s = filtered ? 0.05 : 0.0;
+    r[filtered] = fly(rig, {0, 0, -1}, {{10, 10, -10}}, o);
+    EXPECT_EQ(r[filtered].goals_reached, 1);
+    EXPECT_GT(r[filtered].min_true_clearance_m, 0.25);
+  }
+  std::printf("climb with wobble: max |dF_rep| per step %.4f unfiltered, %.4f with tau 0.05 s; t %.1f vs %.1f s\n",
+              r[0].max_rep_jump, r[1].max_rep_jump, r[0].t_s, r[1].t_s);
+  EXPECT_GT(r[0].max_rep_jump, 0.05);
+  EXPECT_LT(r[1].max_rep_jump, 0.25 * r[0].max_rep_jump);
+  EXPECT_LT(std::abs(r[1].t_s - r[0].t_s), 2.0);
 }
