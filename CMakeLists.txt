@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GEOFLIGHT_BUILD_TESTS "Build the unit tests" ON)
 option(GEOFLIGHT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(GEOFLIGHT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GEOFLIGHT_FUZZ "Build the libFuzzer targets under tests/fuzz (clang only)" OFF)
 
 include(GNUInstallDirs)
 

@@ -26,6 +26,9 @@ endif()
 if(GEOFLIGHT_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+if(GEOFLIGHT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # ---- install (tests/install/install_consumer.cmake, label `install`) ----------------------
 # cmake --install into a scratch prefix, then configure, build and run examples/fixed_rate_loop
