@@ -24,7 +24,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.collections import PolyCollection  # noqa: E402
+from matplotlib.collections import LineCollection, PolyCollection  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: E402
 
@@ -287,7 +287,7 @@ def fig_apf(log, out, tag):
         axes[3].set_ylabel("clearance (m)")
         axes[3].set_title("clearance of the vehicle sphere to the nearest obstacle", fontsize=10)
         axes[3].grid(True, alpha=0.3)
-    finish(fig, axes, os.path.join(out, "apf_forces.png"), f"{tag}: APF forces at the vehicle (world NED)")
+    finish(fig, axes, os.path.join(out, "apf_forces.png"), f"{tag}: APF forces (world NED; used as velocity commands)")
 
 
 def fig_errors(log, out, tag):
@@ -451,7 +451,7 @@ def fig_top_view(log, out, tag, obstacles, goals, start, log_dir):
             ax.add_collection(PolyCollection(polys, facecolors=OBSTACLE_COLOR, edgecolors=OBSTACLE_COLOR,
                                              linewidths=0.5))
             ctr, top, size = 0.5 * (v.min(axis=0) + v.max(axis=0)), -v[:, 2].min(), np.max(np.ptp(v[:, :2], axis=0))
-        if size < 0.06 * view_span:  # small ones (parking blocks) would only crowd the view
+        if len(obstacles) > 10 and size < 0.06 * view_span:  # many small ones (parking blocks) would crowd it
             continue
         ax.annotate(f"{o['name']}\ntop {top:.1f} m", (ctr[1], ctr[0]), fontsize=7, ha="center", va="center")
     for fname, label, color in (("map_voxels.csv", "map voxels", "tab:purple"),
@@ -459,11 +459,20 @@ def fig_top_view(log, out, tag, obstacles, goals, start, log_dir):
         pts = read_points(os.path.join(log_dir, fname))
         if pts is not None and len(pts):
             ax.scatter(pts[:, 1], pts[:, 0], s=2, color=color, alpha=0.5, label=f"{label} ({len(pts)})")
-    ax.plot(log["p_y_m"], log["p_x_m"], color="tab:blue", lw=2.0, label="flown p")
-    ax.plot(log["pd_y_m"], log["pd_x_m"], "--", color="tab:orange", lw=1.2, label="desired p_d")
+    # The flown path coloured by altitude: a top view alone cannot tell passing over an obstacle
+    # from passing through it.
+    pts = np.column_stack([log["p_y_m"], log["p_x_m"]])
+    alt = -log["p_z_m"]
+    segs = np.stack([pts[:-1], pts[1:]], axis=1)
+    lc = LineCollection(segs, cmap="viridis", linewidths=2.5, label="flown p (colour: altitude)", zorder=3)
+    lc.set_array(0.5 * (alt[:-1] + alt[1:]))
+    ax.add_collection(lc)
+    fig.colorbar(lc, ax=ax, shrink=0.8, pad=0.02).set_label("altitude of the flown path (m)")
+    ax.plot(log["pd_y_m"], log["pd_x_m"], "--", color="black", lw=0.9, label="desired p_d", zorder=4)
     if len(goals):
         ax.scatter(goals[:, 1], goals[:, 0], color="tab:red", marker="*", s=140, zorder=5, label="goal(s)")
-    ax.scatter([start[1]], [start[0]], color="tab:green", s=30, zorder=6, label="start")
+    ax.scatter([start[1]], [start[0]], color="tab:red", marker="o", facecolors="none", s=60, zorder=6,
+               label="start")
     ax.set_aspect("equal", adjustable="datalim")
     ax.autoscale_view()
     ax.set_xlabel("east y (m)")
