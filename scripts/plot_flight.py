@@ -48,7 +48,8 @@ def read_log(path):
         header = [h.strip() for h in next(reader)]
         rows = [r for r in reader if r]
     if not rows:
-        raise SystemExit(f"plot_flight: {path}: no data rows")
+        print(f"plot_flight: {path}: no data rows", file=sys.stderr)
+        sys.exit(2)
     data = np.array(rows, dtype=float)
     return {name: data[:, i] for i, name in enumerate(header)}
 
