@@ -31,6 +31,7 @@ void OnlineApfParams::validate() const {
     fail("smoothing_time_constant_s must be >= 0");
   if (!(max_rate_per_s > 0.0)) fail("max_rate_per_s must be > 0 (infinity: off)");
   if (!(max_force > 0.0)) fail("max_force must be > 0 (infinity: off)");
+  if (!(walk_margin_m >= 0.0) || !std::isfinite(walk_margin_m)) fail("walk_margin_m must be >= 0");
 }
 
 namespace {
@@ -42,20 +43,26 @@ double fade(double x) noexcept {
   return 1.0 - x * x * (3.0 - 2.0 * x);
 }
 
-// Eq. (20) for one obstacle point `from` seen from q with clearance eta, its horizontal part
-// faded for points dz_below under the vehicle's centre (see the header).
-Eigen::Vector3d point_force(const Eigen::Vector3d& q, const Eigen::Vector3d& from, double eta, double dz_below,
-                            const OnlineApfParams& p) noexcept {
-  const double mag = repulsive_magnitude(eta, p.repulsive, p.eta_min_m);
-  if (mag == 0.0) return Eigen::Vector3d::Zero();
+// Eq. (20) for one obstacle point `from` at distance n from q (n > 0) with clearance eta, its
+// horizontal part faded for points dz_below under the vehicle's centre (see the header).
+// Returns |f| through `norm` (one square root per point, the distance's).
+Eigen::Vector3d point_force(const Eigen::Vector3d& q, const Eigen::Vector3d& from, double n, double eta,
+                            double dz_below, const OnlineApfParams& p, double& norm) noexcept {
+  norm = 0.0;
+  // repulsive_magnitude() of apf.hpp (eq. 20, eta clamped at eta_min) with a single division.
+  if (eta > p.repulsive.eta0_m || !(n > 1e-12)) return Eigen::Vector3d::Zero();
+  const double inv = 1.0 / (eta < p.eta_min_m ? p.eta_min_m : eta);
+  const double sr = inv - 1.0 / p.repulsive.eta0_m;
+  if (!(sr > 0.0)) return Eigen::Vector3d::Zero();
+  const double mag = p.repulsive.k_r * inv * inv * (p.repulsive.gamma == 3 ? sr * sr : sr);
   const Eigen::Vector3d d = q - from;
-  const double n = d.norm();
-  if (!(n > 1e-12)) return Eigen::Vector3d::Zero();
   Eigen::Vector3d f = (mag / n) * d;
-  if (std::isfinite(p.below_end_m)) {
+  norm = mag;
+  if (dz_below > p.below_start_m && std::isfinite(p.below_end_m)) {
     const double h = fade((dz_below - p.below_start_m) / (p.below_end_m - p.below_start_m));
     f.x() *= h;
     f.y() *= h;
+    norm = mag / n * std::sqrt(h * h * (d.x() * d.x() + d.y() * d.y()) + d.z() * d.z());
   }
   return f;
 }
@@ -85,7 +92,8 @@ OnlineRepulsion OnlineApfSource::query(const Eigen::Vector3d& q) const noexcept 
       r.inside = n.distance_m == 0.0;
       // Inside a cube the nearest point is q itself: leave away from the voxel's centre.
       const Eigen::Vector3d from = r.inside ? n.center_m : n.point_m;
-      r.raw = point_force(q, from, r.min_eta_m, n.point_m.z() - q.z(), p_);
+      double norm = 0.0;
+      r.raw = point_force(q, from, (q - from).norm(), r.min_eta_m, n.point_m.z() - q.z(), p_, norm);
       r.filtered = r.raw;
       return r;
     }
@@ -94,30 +102,43 @@ OnlineRepulsion OnlineApfSource::query(const Eigen::Vector3d& q) const noexcept 
     // scan below and keep only its nearest non-ground cube.
   }
 
-  r.voxels_in_range = map_->occupied_within(q, reach + half, centers_);
+  // The neighbourhood walk, reused while the map is unchanged and q stays within the margin
+  // it was taken with (the planner runs faster than the lidar: most cycles skip the walk).
+  const std::size_t scans = map_->scans_inserted();
+  if (p_.walk_margin_m == 0.0 || scans != walk_scans_ || !((q - walk_q_).norm() <= p_.walk_margin_m)) {
+    map_->occupied_within(q, reach + half + p_.walk_margin_m, centers_);
+    walk_q_ = q;
+    walk_scans_ = scans;
+    ++walks_;
+  }
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double sum_norm = 0.0, max_norm = 0.0;
   double best = std::numeric_limits<double>::infinity();
   Eigen::Vector3d best_point = Eigen::Vector3d::Zero(), best_center = Eigen::Vector3d::Zero();
+  const double reach2 = reach * reach;
   for (const Eigen::Vector3d& c : centers_) {
     if (c.z() > ground_z) continue;  // ground is never an obstacle
-    ++r.voxels_used;
     // The voxel is the cube around its centre: distance and direction to its nearest point.
     const Eigen::Vector3d on_cube = q.cwiseMax((c.array() - half).matrix()).cwiseMin((c.array() + half).matrix());
-    const double dist = (q - on_cube).norm();
+    const double dist2 = (q - on_cube).squaredNorm();
+    if (dist2 > reach2) continue;  // beyond eta_0 (or only in the walk's margin)
+    ++r.voxels_in_range;
+    const double dist = std::sqrt(dist2);
     if (dist < best) {
       best = dist;
       best_point = on_cube;
       best_center = c;
     }
     if (p_.mode == OnlineRepulsionMode::kNearest) continue;
-    const Eigen::Vector3d f =
-        point_force(q, dist > 0.0 ? on_cube : c, dist - p_.vehicle_radius_m, on_cube.z() - q.z(), p_);
+    double fn = 0.0;
+    const Eigen::Vector3d f = dist > 0.0
+                                  ? point_force(q, on_cube, dist, dist - p_.vehicle_radius_m, on_cube.z() - q.z(), p_, fn)
+                                  : point_force(q, c, (q - c).norm(), -p_.vehicle_radius_m, 0.0, p_, fn);
     sum += f;
-    const double fn = f.norm();
     sum_norm += fn;
     max_norm = std::max(max_norm, fn);
   }
+  r.voxels_used = r.voxels_in_range;
   if (r.voxels_used == 0) return r;
   r.min_eta_m = best - p_.vehicle_radius_m;
   r.nearest_m = best_point;
@@ -133,9 +154,12 @@ OnlineRepulsion OnlineApfSource::query(const Eigen::Vector3d& q) const noexcept 
     case OnlineRepulsionMode::kNormalisedSum:
       r.raw = sum_norm > 0.0 ? Eigen::Vector3d((max_norm / sum_norm) * sum) : Eigen::Vector3d::Zero();
       break;
-    case OnlineRepulsionMode::kNearest:
-      r.raw = point_force(q, best > 0.0 ? best_point : best_center, r.min_eta_m, best_point.z() - q.z(), p_);
+    case OnlineRepulsionMode::kNearest: {
+      const Eigen::Vector3d from = best > 0.0 ? best_point : best_center;
+      double norm = 0.0;
+      r.raw = point_force(q, from, (q - from).norm(), r.min_eta_m, best_point.z() - q.z(), p_, norm);
       break;
+    }
   }
   r.filtered = r.raw;
   return r;
@@ -165,6 +189,7 @@ const OnlineRepulsion& OnlineApfSource::update(const Eigen::Vector3d& q, double 
 }
 
 void OnlineApfSource::reset() noexcept {
+  walk_scans_ = std::numeric_limits<std::size_t>::max();
   last_ = OnlineRepulsion{};
   last_q_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   has_filter_state_ = false;

@@ -227,6 +227,31 @@ TEST(OnlineApfSource, QueriesReuseTheirBuffer) {
   EXPECT_EQ(src.buffer_capacity(), warm);
 }
 
+TEST(OnlineApfSource, TheRangeWalkIsRedoneOnlyForANewScanOrAMove) {
+  OccupancyMap map(map_params(0.1));
+  mark(map, wall_points(-3.0, -0.4));
+  gp::OnlineApfParams p = source_params(gp::OnlineRepulsionMode::kNormalisedSum);
+  gp::OnlineApfSource src(map, p);
+  gp::OnlineApfParams always = p;
+  always.walk_margin_m = 0.0;
+  const gp::OnlineApfSource fresh(map, always);
+  const Eigen::Vector3d q(2.0, 0.0, -1.5);
+  src.query(q);
+  EXPECT_EQ(src.map_walks(), 1u);
+  const Eigen::Vector3d q2 = q + Eigen::Vector3d(0.1, 0.05, 0.0);  // within the 0.2 m margin
+  const gp::OnlineRepulsion reused = src.query(q2);
+  EXPECT_EQ(src.map_walks(), 1u);
+  const gp::OnlineRepulsion walked = fresh.query(q2);
+  EXPECT_LT((reused.raw - walked.raw).norm(), 1e-14);  // the same voxels within eta_0
+  EXPECT_EQ(reused.voxels_in_range, walked.voxels_in_range);
+  src.query(q + Eigen::Vector3d(0.0, 0.3, 0.0));  // moved past the margin
+  EXPECT_EQ(src.map_walks(), 2u);
+  mark(map, {Eigen::Vector3d(2.65, 0.05, -1.45)});  // a new scan: the voxel [2.6, 2.7] x [0, 0.1] x [-1.5, -1.4]
+  const gp::OnlineRepulsion after = src.query(q + Eigen::Vector3d(0.0, 0.3, 0.0));
+  EXPECT_EQ(src.map_walks(), 3u);
+  EXPECT_NEAR(after.min_eta_m, std::sqrt(0.6 * 0.6 + 0.2 * 0.2) - 0.25, 1e-6);  // from (2, 0.3, -1.5)
+}
+
 TEST(OnlineApfSource, ParamsAreValidated) {
   OccupancyMap map(map_params(0.1));
   gp::OnlineApfParams p;

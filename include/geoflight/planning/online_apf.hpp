@@ -55,7 +55,9 @@
 // Per lidar scan: map.insert_scan(scan) (the source holds a const reference to the map).
 // operator() at another point than the last update()'s (e.g. a probe) queries the map afresh
 // and emits the unfiltered force there. No call allocates once the voxel buffer has grown to
-// the largest neighbourhood seen (reserve_voxels at construction).
+// the largest neighbourhood seen (reserve_voxels at construction). The map's range walk (about
+// half the cost) is redone only after a scan was inserted or q moved by walk_margin_m; call
+// reset() after OccupancyMap::clear().
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -84,6 +86,9 @@ struct OnlineApfParams {
   double max_rate_per_s = std::numeric_limits<double>::infinity();  ///< |dF_rep/dt| limit
   double max_force = std::numeric_limits<double>::infinity();       ///< |F_rep| cap
   std::size_t reserve_voxels = 32768;
+  /// The map's range walk is reused while no scan was inserted and q moved less than this
+  /// (it is taken this much wider); 0 walks on every query.
+  double walk_margin_m = 0.2;
 
   void validate() const;  ///< throws std::invalid_argument
 };
@@ -95,8 +100,8 @@ struct OnlineRepulsion {
   double min_eta_m = std::numeric_limits<double>::infinity();  ///< clearance to the nearest non-ground voxel cube
   Eigen::Vector3d nearest_m = Eigen::Vector3d::Zero();  ///< the nearest point of that voxel's cube
   bool inside = false;                ///< q lies in an occupied voxel
-  std::size_t voxels_in_range = 0;    ///< returned by the map query
-  std::size_t voxels_used = 0;        ///< after the ground test
+  std::size_t voxels_in_range = 0;    ///< non-ground voxels whose cube lies within eta_0 + radius
+  std::size_t voxels_used = 0;        ///< the same (kNearest through nearest_occupied: 1)
 };
 
 class OnlineApfSource {
@@ -122,13 +127,18 @@ class OnlineApfSource {
   const OnlineApfParams& params() const noexcept { return p_; }
   const mapping::OccupancyMap& map() const noexcept { return *map_; }
   std::size_t buffer_capacity() const noexcept { return centers_.capacity(); }
+  std::size_t map_walks() const noexcept { return walks_; }  ///< range walks done so far
 
  private:
   void emit(const OnlineRepulsion& r, const Eigen::Vector3d& f, RepulsionAccumulator& acc) const noexcept;
 
   const mapping::OccupancyMap* map_;
   OnlineApfParams p_;
-  mutable std::vector<Eigen::Vector3d> centers_;  // reused by every query
+  // The last range walk, reused by every query (not thread-safe: one source per thread).
+  mutable std::vector<Eigen::Vector3d> centers_;
+  mutable Eigen::Vector3d walk_q_ = Eigen::Vector3d::Zero();
+  mutable std::size_t walk_scans_ = std::numeric_limits<std::size_t>::max();
+  mutable std::size_t walks_ = 0;
   OnlineRepulsion last_{};
   Eigen::Vector3d last_q_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   bool has_filter_state_ = false;
