@@ -159,6 +159,9 @@ void read_mission(const Section& m, Scenario& sc) {
   const double dt = planner.number_or("dt_s", 0.01, 1e-4, 1);
   const double vmax = planner.number_or("max_speed_mps", kInf, 1e-3, kInf);
   const double tmax = planner.number_or("max_time_s", 1000, 1e-3, 1e6);
+  // The offline planner runs on until this close: its velocity there (k_a |e|) is what the
+  // minimum-jerk fit must stop from in one T_s, so it must be small.
+  const double plan_tol = planner.number_or("goal_tolerance_m", 1e-3, 1e-6, 100);
   planning::AlphaSchedule alpha =
       mi.kind == MissionKind::kApfOffline ? planning::AlphaSchedule::authors_waypoint() : planning::AlphaSchedule::off();
   if (planner.has("filter")) {
@@ -175,11 +178,12 @@ void read_mission(const Section& m, Scenario& sc) {
     st.finish();
   }
   mi.planner_rate_hz = 1.0 / dt;
+  mi.waypoint_spacing_s = planner.number_or("waypoint_spacing_s", mi.waypoint_spacing_s, dt, 100);
   planner.finish();
   mi.offline.apf = apf;
   mi.offline.dt_s = dt;
   mi.offline.alpha = alpha;
-  mi.offline.goal_tolerance_m = mi.goal_tolerance_m;
+  mi.offline.goal_tolerance_m = plan_tol;
   mi.offline.max_speed_mps = vmax;
   mi.offline.max_time_s = tmax;
   mi.offline.max_iterations = static_cast<std::size_t>(std::ceil(tmax / dt)) + 1;

@@ -98,9 +98,17 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       plan.max_repulsive = std::max(plan.max_repulsive, leg.max_repulsive_force);
       plan.path_length += leg.path_length_m;
       if (leg.status != planning::ApfStatus::reached) plan.planner_stuck = true;
-      for (std::size_t k = t.empty() ? 0 : 1; k < leg.waypoints.size(); ++k) {
+      const std::size_t stride = std::max<std::size_t>(
+          1, static_cast<std::size_t>(std::lround(sc.mission.waypoint_spacing_s / sc.mission.offline.dt_s)));
+      const std::size_t n = leg.waypoints.size();
+      for (std::size_t k = t.empty() ? 0 : stride; k < n; k += stride) {
+        if (k + stride / 2 >= n - 1 && k != n - 1) continue;  // too close to the last one
         t.push_back(t0 + leg.waypoints[k].t_s);
         p.push_back(leg.waypoints[k].q_m);
+      }
+      if (t.empty() || t.back() < t0 + leg.waypoints.back().t_s) {
+        t.push_back(t0 + leg.waypoints.back().t_s);
+        p.push_back(leg.waypoints.back().q_m);
       }
       t0 = t.back();
       from = p.back();
@@ -212,8 +220,14 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     plant.step(cmd.speed_radps, disturbance);
     const RigidBodyState& xn = plant.state();
 
-    // 4. Estimator on the new measurement, with the wrench the rotors actually gave.
-    if (estimator && (k + 1) % inner_every == 0) {
+    // 4. Estimator on the new measurement, with the wrench the rotors actually gave. On the
+    // ground the contact force would read as a disturbance: the estimator restarts from each
+    // landed state, and compensation waits for lift-off (a landing detector's job on a vehicle).
+    if (estimator && plant.in_ground_contact()) {
+      estimator->reset(xn.v, xn.omega, xn.R);
+      mass->reset();
+      ctrl.set_compensation(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    } else if (estimator && (k + 1) % inner_every == 0) {
       estimation::WrenchEstimatorInput in;
       in.velocity_world_mps = xn.v;
       in.omega_body_radps = xn.omega;

@@ -45,6 +45,11 @@ struct Mission {
   planning::OfflinePlannerParams offline;  ///< kApfOffline
   planning::DynamicApfParams dynamic;      ///< kApfDynamic
   double planner_rate_hz = 100.0;          ///< kApfDynamic: how often the APF is stepped
+  /// kApfOffline: the minimum-jerk trajectory is fitted through the APF waypoints taken this
+  /// far apart in time (plus the last one). The APF path has kinks (the switch of eq. 18 at
+  /// |e| = 1, the edge of each range of influence) that a fit through every 10 ms waypoint
+  /// turns into acceleration steps; a sparser fit smooths them.
+  double waypoint_spacing_s = 0.5;
 };
 
 struct EstimatorSettings {

@@ -8,9 +8,10 @@
 // is O(dt^5), so the projection does not change the order of the method.
 //
 // Ground: the plane z = 0 (NED, so z > 0 is below ground). Contact is inelastic with full
-// friction: a step that ends below ground puts the vehicle back on z = 0 and removes its
-// downward velocity, horizontal velocity and angular velocity, so it rests on its legs until
-// its thrust lifts it off.
+// sliding friction: a step that ends below ground puts the vehicle back on z = 0 and removes
+// its downward and horizontal velocity, so it rests until its thrust lifts it off. Rotation is
+// left free: a ground that also locked the attitude would let a controller that asks for a
+// tilt on the ground saturate its rotors there for ever.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -153,7 +154,6 @@ class QuadrotorSim {
     if (x_.v.z() == 0.0) {  // resting (not lifting off): friction holds it in place
       x_.v.x() = 0.0;
       x_.v.y() = 0.0;
-      x_.omega.setZero();
     }
   }
 
