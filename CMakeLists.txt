@@ -62,6 +62,9 @@ target_compile_definitions(geoflight_world PRIVATE
 find_package(CLI11 REQUIRED)
 add_executable(uav_sim apps/uav_sim/main.cpp)
 target_link_libraries(uav_sim PRIVATE geoflight::world CLI11::CLI11 geoflight_build_flags)
+target_compile_definitions(uav_sim PRIVATE
+  GEOFLIGHT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  GEOFLIGHT_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/geoflight")
 
 # ---- tests and benchmarks -----------------------------------------------------------------
 if(GEOFLIGHT_BUILD_TESTS)
@@ -77,6 +80,7 @@ install(TARGETS geoflight_core geoflight_world EXPORT geoflightTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS uav_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/geoflight)
+install(PROGRAMS scripts/plot_flight.py DESTINATION ${CMAKE_INSTALL_DATADIR}/geoflight)
 install(EXPORT geoflightTargets NAMESPACE geoflight:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/geoflight)
 configure_package_config_file(cmake/geoflightConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/geoflightConfig.cmake

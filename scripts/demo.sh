@@ -9,7 +9,7 @@ geoflight_build "$build"
 scenario="${1:-free_flight.yaml}"
 out="${OUT_DIR:-$GEOFLIGHT_ROOT/out/${scenario%.yaml}}"
 set +e
-"$build/uav_sim" --scenario "$scenario" --out "$out"
+"$build/uav_sim" --scenario "$scenario" --out "$out" --plot
 rc=$?
 set -e
 echo "log:     $out/log.csv"

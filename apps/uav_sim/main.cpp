@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
   app.add_option("--set", overrides, "override a scenario value: key.path=value (repeatable)");
   app.add_option("--duration", duration, "simulated time in s (default: the scenario's)");
   app.add_flag("--quiet,-q", quiet, "no progress bar and no summary on stderr");
+  bool plot = false;
+  app.add_flag("--plot", plot, "render PNG figures into OUT/plots with scripts/plot_flight.py (matplotlib)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -84,6 +87,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto& s = r.summary;
+  if (plot) {
+    // The plotting script sits in the source tree's scripts/ or the install's share/geoflight/.
+    namespace fs = std::filesystem;
+    std::string script;
+    for (const fs::path& p : {fs::path(GEOFLIGHT_SOURCE_DIR) / "scripts" / "plot_flight.py",
+                              fs::path(GEOFLIGHT_INSTALL_DATA_DIR) / "plot_flight.py"})
+      if (fs::exists(p)) script = p.string();
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " '" + script + "' '" + out_dir + "' --scenario '" + sc.source_file + "'";
+    if (script.empty() || std::system(cmd.c_str()) != 0) std::cerr << "uav_sim: plotting failed (" << cmd << ")\n";
+  }
   if (!quiet) {
     std::fprintf(stderr,
                  "%s: %s  goals %d/%d  final error %.4f m  max error %.4f m  collisions %d  "
