@@ -36,11 +36,15 @@
 //    close points of a horizontal surface seen only partly, whose point forces have a large
 //    horizontal part that appears suddenly and pushes the vehicle back off the obstacle it is
 //    passing. A surface lying entirely below the vehicle's sphere cannot be hit by horizontal
-//    motion, only by descending: so for voxels whose cube top lies more than below_start_m below
-//    the vehicle's centre the horizontal part of f_i is faded out (smoothly, to zero at below_end_m) while the
-//    vertical, upward part is kept in full. Defaults: start = vehicle radius + one voxel, end =
-//    start + 0.3 m. The roof still holds the vehicle off from below; it no longer kicks it
-//    sideways.
+//    motion, only by descending: so for voxels whose cube top lies more than below_start_m
+//    below the vehicle's centre the horizontal part of f_i is faded out (smoothly, to zero at
+//    below_end_m) while the vertical, upward part is kept in full. Defaults: start = vehicle
+//    radius + one voxel, end = start + 0.3 m. The roof still holds the vehicle off from below;
+//    it no longer kicks it sideways.
+//    The rest of the paper's spikes came from points that flickered in and out of each scan
+//    (their repulsion used the current scan only). The map keeps what it has seen, so here the
+//    remaining jumps are voxels newly mapped close by; the low-pass below takes them out (a
+//    wobbling climb over obs_1: max |dF_rep| per 10 ms step 0.19 unfiltered, 0.009 at 50 ms).
 // Filtering over time (update(), once per planner cycle):
 //  - a first-order low-pass on F_rep, F_f += (1 - exp(-dt / tau)) (F_raw - F_f), tau =
 //    smoothing_time_constant_s (0: off); it starts at the first raw value, not at zero (a
@@ -52,11 +56,15 @@
 // Per planner cycle (e.g. 100 Hz), at the position the planner uses (the runner's p_d):
 //     online.update(q, dt);          // one map query, filter advanced
 //     apf.step(q, dt, online);       // DynamicApf; operator() emits the filtered force at q
+// or, with the local-minimum escape of local_minimum.hpp wrapped around it:
+//     online.update(q, dt);
+//     escape.update(q, apf.goal(), dt);
+//     apf.step(q, dt, escape);
 // Per lidar scan: map.insert_scan(scan) (the source holds a const reference to the map).
 // operator() at another point than the last update()'s (e.g. a probe) queries the map afresh
 // and emits the unfiltered force there. No call allocates once the voxel buffer has grown to
 // the largest neighbourhood seen (reserve_voxels at construction). The map's range walk (about
-// half the cost) is redone only after a scan was inserted or q moved by walk_margin_m; call
+// 60 % of a query's cost) is redone only after a scan was inserted or q moved by walk_margin_m; call
 // reset() after OccupancyMap::clear().
 
 #include <Eigen/Core>
