@@ -9,10 +9,10 @@
 // Escape: a vortex (circulatory) field added to the repulsion while escaping, after
 //   A. De Luca, G. Oriolo, "Local incremental planning for nonholonomic mobile robots",
 //      ICRA 1994 (the vortex field: the repulsive field rotated by 90 deg), and
-//   A. M. Singh, G. Stephanou, J. T. Wen (Masoud), "Real-time robot motion control with
-//      circulatory fields", ICRA 1996 / S. Haddadin et al., "Circular fields", 2010.
+//   L. Singh, H. Stephanou, J. Wen, "Real-time robot motion control with circulatory fields",
+//      ICRA 1996 (and the circular fields of Haddadin et al., 2011).
 // With n = f_rep / |f_rep| the direction away from the obstacles, the added field is
-//   F_vortex = s * w(|f_rep|) * g * |f_att| * t,    t = unit(z x n)   (horizontal tangent)
+//   F_vortex = s * w(eta_min) * g * |f_att| * t,    t = unit(z x n)   (horizontal tangent)
 // i.e. tangential to the iso-distance surfaces of the obstacles, so that following it keeps
 // the clearance (it is wall following written as a field) while the repulsion still acts as
 // the barrier. Design choices, each for a reason:
