@@ -28,8 +28,17 @@ from matplotlib.collections import LineCollection, PolyCollection  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: E402
 
-REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DATA_DIR = os.path.join(REPO, "data")
+def _data_dir():
+    """Scenarios and meshes: $GEOFLIGHT_DATA_DIR, the source tree's data/ (this script in
+    scripts/), or the install's share/geoflight/ (this script installed next to the data)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    for d in (os.environ.get("GEOFLIGHT_DATA_DIR"), os.path.join(os.path.dirname(here), "data"), here):
+        if d and os.path.isdir(os.path.join(d, "meshes")):
+            return d
+    return os.path.join(os.path.dirname(here), "data")
+
+
+DATA_DIR = _data_dir()
 AXES = ("x", "y", "z")
 AXIS_LABEL = {"x": "x (north)", "y": "y (east)", "z": "z (down)"}
 COLORS = {"x": "tab:red", "y": "tab:green", "z": "tab:blue", "norm": "black"}
