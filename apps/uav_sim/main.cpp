@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
                  s.scenario.c_str(), s.status.c_str(), s.goals_reached, s.goals_total, s.final_position_error_m,
                  s.max_position_error_m, s.collisions,
                  s.min_clearance_m ? (std::to_string(*s.min_clearance_m) + " m").c_str() : "n/a", s.real_time_factor);
+    if (!s.success()) std::fprintf(stderr, "  why: %s\n", s.status_detail.c_str());
   }
   return s.success() ? 0 : 1;
 }

@@ -356,6 +356,37 @@ Scenario read(const YAML::Node& root, const std::string& file) {
       e.fail("adapt_mass", "false when compensate is true (the force estimate already carries the mass error)");
     e.finish();
   }
+  if (top.has("faults")) {
+    const Section fs = top.child("faults");
+    for (const Section& r : fs.list("rotors")) {
+      RotorFault rf;
+      rf.rotor = r.integer_or("rotor", 0, 1, model::kRotors) - 1;
+      if (rf.rotor < 0) r.fail("rotor", "a rotor number 1..4 (required)");
+      rf.effectiveness = r.number("effectiveness", 0, 1);
+      rf.start_s = r.number_or("start_s", 0, 0, 1e6);
+      r.finish();
+      sc.faults.rotors.push_back(rf);
+    }
+    if (fs.has("state_noise")) {
+      const Section n = fs.child("state_noise");
+      StateNoise& sn = sc.faults.state_noise;
+      sn.position_sigma_m = n.number_or("position_sigma_m", 0, 0, 100);
+      sn.velocity_sigma_mps = n.number_or("velocity_sigma_mps", 0, 0, 100);
+      sn.attitude_sigma_rad = n.number_or("attitude_sigma_rad", 0, 0, 1);
+      sn.rate_sigma_radps = n.number_or("rate_sigma_radps", 0, 0, 100);
+      sn.position_bias_m = n.vec3_or("position_bias_m", Eigen::Vector3d::Zero(), -100, 100);
+      sn.velocity_bias_mps = n.vec3_or("velocity_bias_mps", Eigen::Vector3d::Zero(), -100, 100);
+      sn.rate_bias_radps = n.vec3_or("rate_bias_radps", Eigen::Vector3d::Zero(), -100, 100);
+      n.finish();
+    }
+    if (fs.has("lidar")) {
+      const Section l = fs.child("lidar");
+      sc.faults.lidar.dropout_fraction = l.number_or("dropout_fraction", 0, 0, 1);
+      sc.faults.lidar.spurious_fraction = l.number_or("spurious_fraction", 0, 0, 1);
+      l.finish();
+    }
+    fs.finish();
+  }
   if (top.has("log")) {
     const Section l = top.child("log");
     sc.log_rate_hz = l.number_or("rate_hz", sc.log_rate_hz, 1e-3, 1e5);

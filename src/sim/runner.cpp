@@ -3,7 +3,9 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <memory>
+#include <random>
 #include <sstream>
 
 #include "geoflight/control/geometric_controller.hpp"
@@ -173,11 +175,40 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
   planning::ApfForce last_force{};
   double clearance = INFINITY;
 
+  // Fault injection: measurement noise from the scenario's seed, rotor faults by time.
+  std::mt19937_64 noise_rng(sc.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const scenario::StateNoise& noise = sc.faults.state_noise;
+  const bool noisy = noise.any();
+  auto randn3 = [&](double sigma) {
+    return sigma > 0.0 ? Eigen::Vector3d(sigma * gauss(noise_rng), sigma * gauss(noise_rng), sigma * gauss(noise_rng))
+                       : Eigen::Vector3d::Zero();
+  };
+  RigidBodyState measured;
+  std::size_t rotor_faults_applied = 0;
+  std::vector<scenario::RotorFault> rotor_faults = sc.faults.rotors;
+  std::sort(rotor_faults.begin(), rotor_faults.end(),
+            [](const auto& a, const auto& b) { return a.start_s < b.start_s; });
+  model::RotorVector effectiveness = model::RotorVector::Ones();
+
   const long long progress_every = std::max<long long>(1, n_steps / 100);
   long long k = 0;
   for (; k < n_steps; ++k) {
     const double t = k * dt;
-    const RigidBodyState& x = plant.state();
+    while (rotor_faults_applied < rotor_faults.size() && rotor_faults[rotor_faults_applied].start_s <= t) {
+      const scenario::RotorFault& f = rotor_faults[rotor_faults_applied++];
+      effectiveness(f.rotor) = f.effectiveness;
+      plant.set_rotor_effectiveness(effectiveness);
+    }
+    const RigidBodyState& truth = plant.state();
+    if (noisy) {  // what the sensors tell the controller
+      measured = truth;
+      measured.p += noise.position_bias_m + randn3(noise.position_sigma_m);
+      measured.v += noise.velocity_bias_mps + randn3(noise.velocity_sigma_mps);
+      measured.R = truth.R * math::exp_so3(randn3(noise.attitude_sigma_rad));
+      measured.omega += noise.rate_bias_radps + randn3(noise.rate_sigma_radps);
+    }
+    const RigidBodyState& x = noisy ? measured : truth;
 
     // 1. Reference.
     if (plan.trajectory) {
@@ -216,7 +247,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     }
 
     // 3. Plant.
-    const Eigen::Vector3d x_p = x.p;
+    const Eigen::Vector3d x_p = truth.p;
     plant.step(cmd.speed_radps, disturbance);
     const RigidBodyState& xn = plant.state();
 
@@ -232,6 +263,11 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       in.velocity_world_mps = xn.v;
       in.omega_body_radps = xn.omega;
       in.R_body_to_world = xn.R;
+      if (noisy) {
+        in.velocity_world_mps += noise.velocity_bias_mps + randn3(noise.velocity_sigma_mps);
+        in.omega_body_radps += noise.rate_bias_radps + randn3(noise.rate_sigma_radps);
+        in.R_body_to_world = xn.R * math::exp_so3(randn3(noise.attitude_sigma_rad));
+      }
       const model::Wrench w = alloc.wrench_from_speeds(xn.rotor_speed_radps);
       in.thrust_N = w.u_T_N;
       in.torque_body_Nm = w.tau_Nm;
@@ -341,6 +377,28 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     const bool settled = s.final_position_error_m < sc.mission.goal_tolerance_m;
     s.status = all_goals && settled ? "success" : plan.planner_stuck ? "stuck" : "timeout";
   }
+  {
+    std::ostringstream why;
+    why.precision(4);
+    if (s.status == "success") {
+      why << "all " << s.goals_total << " goals reached";
+    } else if (s.status == "collision") {
+      why << "collision at t = " << s.sim_time_s << " s";
+    } else if (s.status == "diverged") {
+      why << "the state left the finite range at t = " << s.sim_time_s << " s";
+    } else if (s.status == "stuck") {
+      why << "the APF planner stalled in a local minimum before goal " << s.goals_reached + 1;
+    } else {
+      why << "goal " << std::min(s.goals_reached + 1, s.goals_total) << " of " << s.goals_total
+          << " not held within " << sc.mission.goal_tolerance_m << " m by the end (final error "
+          << s.final_position_error_m << " m)";
+    }
+    if (s.saturated_fraction > 0.01) why << "; rotor limits hit in " << 100.0 * s.saturated_fraction << " % of control cycles";
+    for (const auto& f : sc.faults.rotors)
+      why << "; rotor " << f.rotor + 1 << " at " << 100.0 * f.effectiveness << " % from " << f.start_s << " s";
+    if (noisy) why << "; state noise on the controller's inputs";
+    s.status_detail = why.str();
+  }
   s.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
   s.real_time_factor = s.wall_time_s > 0.0 ? s.sim_time_s / s.wall_time_s : 0.0;
   if (options.progress) options.progress(1.0);
@@ -374,6 +432,7 @@ std::string Summary::to_json() const {
   };
   kv("scenario", quoted(scenario));
   kv("status", quoted(status));
+  kv("status_detail", quoted(status_detail));
   kv("goals_reached", std::to_string(goals_reached));
   kv("goals_total", std::to_string(goals_total));
   kv("collisions", std::to_string(collisions));

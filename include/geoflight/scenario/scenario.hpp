@@ -60,6 +60,39 @@ struct EstimatorSettings {
   bool adapt_mass = false;       ///< feed the converged eq. (27) mass into the controller
 };
 
+/// Fault injection (the `faults:` section).
+struct RotorFault {
+  int rotor = 0;               ///< 0-based index (the file says 1..4)
+  double effectiveness = 1.0;  ///< share of nominal thrust and drag, 0 = stopped
+  double start_s = 0.0;
+};
+
+/// Noise and bias on the state the controller and estimator are fed (the plant is untouched).
+struct StateNoise {
+  double position_sigma_m = 0.0;
+  double velocity_sigma_mps = 0.0;
+  double attitude_sigma_rad = 0.0;  ///< rotation-vector noise, body frame
+  double rate_sigma_radps = 0.0;
+  Eigen::Vector3d position_bias_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_bias_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rate_bias_radps = Eigen::Vector3d::Zero();
+  bool any() const {
+    return position_sigma_m > 0 || velocity_sigma_mps > 0 || attitude_sigma_rad > 0 || rate_sigma_radps > 0 ||
+           !position_bias_m.isZero() || !velocity_bias_mps.isZero() || !rate_bias_radps.isZero();
+  }
+};
+
+struct LidarFaults {
+  double dropout_fraction = 0.0;   ///< beams turned into no-returns
+  double spurious_fraction = 0.0;  ///< beams returning at a random range instead
+};
+
+struct Faults {
+  std::vector<RotorFault> rotors;
+  StateNoise state_noise;
+  LidarFaults lidar;
+};
+
 struct Scenario {
   std::string name;
   std::string source_file;
@@ -76,6 +109,7 @@ struct Scenario {
   EstimatorSettings estimator;
   double log_rate_hz = 100.0;
   std::uint64_t seed = 1;
+  Faults faults;
 };
 
 /// Reads and validates a scenario. `overrides` are "key.path=value" strings applied to the

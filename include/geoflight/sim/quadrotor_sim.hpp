@@ -106,8 +106,16 @@ class QuadrotorSim {
 
   /// Total thrust (N) and body torque (N m) that rotor speeds w produce: eq. (4).
   Eigen::Vector4d rotor_wrench(const model::RotorVector& w) const noexcept {
-    return A_ * w.cwiseAbs2();
+    return A_ * effectiveness_.cwiseProduct(w.cwiseAbs2());
   }
+
+  /// Fault injection: rotor i gives effectiveness(i) of its nominal thrust and drag (1 healthy,
+  /// 0 stopped or lost). Values are clamped to [0, 1]; non-finite ones are ignored.
+  void set_rotor_effectiveness(const model::RotorVector& effectiveness) noexcept {
+    for (int i = 0; i < model::kRotors; ++i)
+      if (std::isfinite(effectiveness(i))) effectiveness_(i) = std::clamp(effectiveness(i), 0.0, 1.0);
+  }
+  const model::RotorVector& rotor_effectiveness() const noexcept { return effectiveness_; }
 
  private:
   struct Derivative {
@@ -130,7 +138,8 @@ class QuadrotorSim {
   template <class Disturbance>
   Derivative derivative(double t, const RigidBodyState& x, const Disturbance& disturbance) const noexcept {
     const ExternalWrench ext = disturbance(t, x);
-    const Eigen::Vector4d w = A_ * x.rotor_speed_radps.cwiseAbs2();  // [tau; u_T], eq. (4)
+    // [tau; u_T], eq. (4), with each rotor's thrust and drag scaled by its effectiveness.
+    const Eigen::Vector4d w = A_ * effectiveness_.cwiseProduct(x.rotor_speed_radps.cwiseAbs2());
     const double u_T = w(3);
     const double m = plant_.mass_kg;
     Derivative d;
@@ -163,6 +172,7 @@ class QuadrotorSim {
   Eigen::Matrix3d I_, I_inv_;
   model::RotorVector rate_up_, rate_down_, speed_min_, speed_max_;
   model::RotorVector cmd_ = model::RotorVector::Zero();
+  model::RotorVector effectiveness_ = model::RotorVector::Ones();
   RigidBodyState x_;
   double t_ = 0.0;
   bool in_contact_ = false;

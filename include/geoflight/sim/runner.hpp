@@ -16,6 +16,7 @@ namespace geoflight::sim {
 struct Summary {
   std::string scenario;
   std::string status = "timeout";  ///< success, collision, timeout, diverged or stuck
+  std::string status_detail;       ///< why, in a sentence (faults, saturation, where)
   int goals_reached = 0;
   int goals_total = 0;
   int collisions = 0;
