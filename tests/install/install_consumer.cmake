@@ -10,8 +10,9 @@
 #    built and run (exit 0: final error below 1 cm); its compile commands hold no include path
 #    of those libraries and its compiler depfile (the header closure) none of their headers.
 # 4. The same closure check for one translation unit including every installed core header.
-# 5. A geoflight::world consumer links the installed static archive and flies a scenario, and
-#    the installed uav_sim flies the installed free_flight.yaml.
+# 5. A geoflight::world consumer links the installed static archive and flies a scenario, the
+#    installed uav_sim flies the installed free_flight.yaml, and the installed plot script
+#    plots it (when /usr/bin/python3 has matplotlib, numpy and yaml).
 cmake_minimum_required(VERSION 3.22)
 
 foreach(v BUILD_DIR SOURCE_DIR WORK_DIR)
@@ -103,7 +104,8 @@ run("cmake --install ${BUILD_DIR} --prefix ${prefix}" COMMAND "${CMAKE_COMMAND}"
 file(GLOB_RECURSE config "${prefix}/*/geoflightConfig.cmake")
 file(GLOB_RECURSE archive "${prefix}/*/libgeoflight_world.a" "${prefix}/*/libgeoflight_world.so")
 foreach(f "${prefix}/include/geoflight/control/geometric_controller.hpp" "${prefix}/bin/uav_sim"
-          "${prefix}/share/geoflight/free_flight.yaml" "${prefix}/share/geoflight/meshes")
+          "${prefix}/share/geoflight/free_flight.yaml" "${prefix}/share/geoflight/meshes"
+          "${prefix}/share/geoflight/plot_flight.py")
   if(NOT EXISTS "${f}")
     message(FATAL_ERROR "the install lacks ${f}")
   endif()
@@ -179,5 +181,20 @@ run("installed uav_sim flies the installed free_flight.yaml"
     COMMAND "${prefix}/bin/uav_sim" --scenario free_flight.yaml --out "${WORK_DIR}/uav_sim_out" --quiet)
 if(NOT EXISTS "${WORK_DIR}/uav_sim_out/summary.json")
   message(FATAL_ERROR "installed uav_sim wrote no summary.json")
+endif()
+# The installed plot script finds the installed data (meshes) next to itself.
+find_program(python3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(python3)
+  execute_process(COMMAND "${python3}" -c "import matplotlib, numpy, yaml" RESULT_VARIABLE no_plot_deps
+                  OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(python3 AND NOT no_plot_deps)
+  run("installed plot_flight.py plots the installed uav_sim's output"
+      COMMAND "${python3}" "${prefix}/share/geoflight/plot_flight.py" "${WORK_DIR}/uav_sim_out")
+  if(NOT EXISTS "${WORK_DIR}/uav_sim_out/plots/top_view.png")
+    message(FATAL_ERROR "installed plot_flight.py wrote no plots/top_view.png")
+  endif()
+else()
+  message(STATUS "skipped: the plot script (no /usr/bin/python3 with matplotlib, numpy and yaml)")
 endif()
 message(STATUS "install_consumer: all checks passed")
