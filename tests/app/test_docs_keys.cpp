@@ -124,6 +124,12 @@ disturbances:
   - {type: sinusoid, force_N: [0, 0.1, 0], frequency_hz: 0.5, phase_deg: 90}
   - {type: wind_drag, wind_mps: [2, 0, 0], drag_coefficient_Ns2pm2: 0.05}
 estimator: {enabled: true, order: 2, cutoff_radps: 8, compensate: true, adapt_mass: false}
+faults:
+  rotors:
+    - {rotor: 2, effectiveness: 0.8, start_s: 3}
+  state_noise: {position_sigma_m: 0.01, velocity_sigma_mps: 0.01, attitude_sigma_rad: 0.001, rate_sigma_radps: 0.001,
+                position_bias_m: [0, 0, 0], velocity_bias_mps: [0, 0, 0], rate_bias_radps: [0, 0, 0.001]}
+  lidar: {dropout_fraction: 0.01, spurious_fraction: 0.01}
 log: {rate_hz: 50}
 )";
 
