@@ -6,7 +6,7 @@ geoflight_install_packages
 
 build="${BUILD_DIR:-$GEOFLIGHT_ROOT/build}"
 geoflight_build "$build"
-scenario="${1:-free_flight.yaml}"
+scenario="${1:-city.yaml}"
 out="${OUT_DIR:-$GEOFLIGHT_ROOT/out/${scenario%.yaml}}"
 set +e
 "$build/uav_sim" --scenario "$scenario" --out "$out" --plot

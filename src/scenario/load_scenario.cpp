@@ -124,10 +124,11 @@ planning::StuckParams read_stuck(const Section& s) {
 
 void read_mission(const Section& m, Scenario& sc) {
   Mission& mi = sc.mission;
-  const std::string type = m.choice("type", {"waypoints", "apf_offline", "apf_dynamic"}, nullptr);
-  mi.kind = type == "waypoints" ? MissionKind::kWaypoints
+  const std::string type = m.choice("type", {"waypoints", "apf_offline", "apf_dynamic", "apf_online"}, nullptr);
+  mi.kind = type == "waypoints"     ? MissionKind::kWaypoints
             : type == "apf_offline" ? MissionKind::kApfOffline
-                                    : MissionKind::kApfDynamic;
+            : type == "apf_dynamic" ? MissionKind::kApfDynamic
+                                    : MissionKind::kApfOnline;
   mi.goal_tolerance_m = m.number_or("goal_tolerance_m", mi.goal_tolerance_m, 1e-4, 100);
   mi.yaw_rad = m.number_or("yaw_deg", 0.0, -360, 360) * kDeg;
   if (mi.kind == MissionKind::kWaypoints) {
@@ -194,6 +195,74 @@ void read_mission(const Section& m, Scenario& sc) {
   mi.dynamic.max_speed_mps = vmax;
   mi.dynamic.max_time_s = tmax;
   mi.dynamic.stuck = stuck;
+  if (mi.kind != MissionKind::kApfOnline) return;
+
+  OnlineSettings& on = mi.online;
+  on.apf.repulsive = apf.repulsive;
+  on.apf.vehicle_radius_m = sc.vehicle_radius_m;
+  on.apf.eta_min_m = apf.eta_min_m;
+  if (m.has("online")) {
+    const Section o = m.child("online");
+    const std::string mode = o.choice("mode", {"normalised_sum", "point_sum", "area_weighted", "nearest"}, "normalised_sum");
+    on.apf.mode = mode == "point_sum"       ? planning::OnlineRepulsionMode::kPointSum
+                  : mode == "area_weighted" ? planning::OnlineRepulsionMode::kAreaWeighted
+                  : mode == "nearest"       ? planning::OnlineRepulsionMode::kNearest
+                                            : planning::OnlineRepulsionMode::kNormalisedSum;
+    on.apf.smoothing_time_constant_s = o.number_or("smoothing_time_constant_s", on.apf.smoothing_time_constant_s, 0, 10);
+    on.apf.below_start_m = o.number_or("below_start_m", on.apf.below_start_m, 0, 100);
+    on.apf.below_end_m = o.number_or("below_end_m", on.apf.below_end_m, 0, kInf);
+    if (on.apf.below_end_m < on.apf.below_start_m) o.fail("below_end_m", "a depth >= below_start_m");
+    on.apf.max_force = o.number_or("max_force", on.apf.max_force, 0, kInf);
+    on.apf.max_rate_per_s = o.number_or("max_rate_per_s", on.apf.max_rate_per_s, 0, kInf);
+    o.finish();
+  }
+  if (m.has("escape")) {
+    const Section e = m.child("escape");
+    on.escape = e.boolean_or("enabled", true);
+    on.escape_params.vortex_gain = e.number_or("vortex_gain", on.escape_params.vortex_gain, 1.0, 100);
+    on.escape_params.release_distance_m = e.number_or("release_distance_m", on.escape_params.release_distance_m, 0, 1e3);
+    on.escape_params.escape_timeout_s = e.number_or("escape_timeout_s", on.escape_params.escape_timeout_s, 1e-3, 1e5);
+    on.escape_params.probe_distance_m = e.number_or("probe_distance_m", on.escape_params.probe_distance_m, 0, 100);
+    e.finish();
+  }
+  // Our stuck flag would fire during a long escape: the escape's own detector decides.
+  if (on.escape) mi.dynamic.stuck.window_s = 1e4;
+}
+
+void read_sensing(const Section& top, Scenario& sc) {
+  OnlineSettings& on = sc.mission.online;
+  if (top.has("lidar")) {
+    const Section l = top.child("lidar");
+    sensors::LidarParams& p = on.lidar;
+    p.rate_hz = l.number_or("rate_hz", p.rate_hz, 0.1, 1000);
+    p.beams_per_layer = l.integer_or("beams_per_layer", p.beams_per_layer, 1, 100000);
+    const std::vector<double> layers = l.numbers_or("layers_deg", 1, 128, {0.0});
+    p.layer_elevations_rad.clear();
+    for (double d : layers) {
+      if (std::abs(d) >= 90) l.fail("layers_deg", "elevations strictly between -90 and 90 deg");
+      p.layer_elevations_rad.push_back(d * kDeg);
+    }
+    p.range_min_m = l.number_or("range_min_m", p.range_min_m, 0, 1e4);
+    p.range_max_m = l.number_or("range_max_m", p.range_max_m, 1e-3, 1e4);
+    if (!(p.range_max_m > p.range_min_m)) l.fail("range_max_m", "a range above range_min_m");
+    p.resolution_m = l.number_or("resolution_m", p.resolution_m, 0, 10);
+    p.noise_sigma_m = l.number_or("noise_sigma_m", p.noise_sigma_m, 0, 10);
+    p.mount.translation_body_m = l.vec3_or("mount_position_m", p.mount.translation_body_m, -10, 10);
+    if (!l.boolean_or("upside_down", true)) p.mount.R_sensor_to_body = Eigen::Matrix3d::Identity();
+    l.finish();
+  }
+  on.lidar.seed = sc.seed;
+  if (top.has("map")) {
+    const Section m = top.child("map");
+    mapping::OccupancyMapParams& p = on.map;
+    p.resolution_m = m.number_or("resolution_m", p.resolution_m, 0.01, 10);
+    p.insert_max_range_m = m.number_or("insert_max_range_m", p.insert_max_range_m, 0.1, 1e4);
+    p.clear_range_m = m.number_or("clear_range_m", p.clear_range_m, 0, 1e4);
+    p.clear_every_n_scans = m.integer_or("clear_every_n_scans", p.clear_every_n_scans, 0, 100000);
+    p.ground_clearance_m = m.number_or("ground_clearance_m", p.ground_clearance_m, 0, 100);
+    m.finish();
+  }
+  on.apf.ground_clearance_m = on.map.ground_clearance_m;
 }
 
 void read_obstacles(const Section& top, Scenario& sc) {
@@ -343,6 +412,7 @@ Scenario read(const YAML::Node& root, const std::string& file) {
 
   read_mission(top.child("mission"), sc);
   read_obstacles(top, sc);
+  read_sensing(top, sc);
   read_disturbances(top, sc);
 
   if (top.has("estimator")) {

@@ -16,6 +16,10 @@
 #include "geoflight/planning/apf_planner.hpp"
 #include "geoflight/sim/quadrotor_sim.hpp"
 #include "geoflight/trajectory/min_jerk.hpp"
+#include "geoflight/mapping/occupancy_map.hpp"
+#include "geoflight/planning/local_minimum.hpp"
+#include "geoflight/planning/online_apf.hpp"
+#include "geoflight/sensors/lidar.hpp"
 #include "geoflight/world/obstacle_world.hpp"
 
 namespace geoflight::sim {
@@ -52,6 +56,11 @@ struct ReferencePlan {
   std::unique_ptr<trajectory::MinJerkTrajectory> trajectory;
   std::unique_ptr<planning::DynamicApf> dynamic;
   std::unique_ptr<world::WorldApfSource> source;
+  // Online: lidar over the true world, the map it builds, and the map-based repulsion.
+  std::unique_ptr<sensors::LidarScanner> lidar;
+  std::unique_ptr<mapping::OccupancyMap> map;
+  std::unique_ptr<planning::OnlineApfSource> online;
+  std::unique_ptr<planning::LocalMinimumEscape<planning::OnlineApfSource>> escape;
   double max_repulsive = 0.0;
   double path_length = 0.0;
   bool planner_stuck = false;
@@ -122,9 +131,25 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     }
     plan.trajectory = std::make_unique<trajectory::MinJerkTrajectory>(t, p, std::vector<double>(t.size(), sc.mission.yaw_rad));
   }
-  if (sc.mission.kind == MissionKind::kApfDynamic) {
+  if (sc.mission.kind == MissionKind::kApfDynamic || sc.mission.kind == MissionKind::kApfOnline) {
     plan.dynamic = std::make_unique<planning::DynamicApf>(sc.mission.dynamic);
     plan.dynamic->reset(sc.start.p, sc.mission.goals.front(), sc.mission.yaw_rad);
+  }
+  if (sc.mission.kind == MissionKind::kApfOnline) {
+    const scenario::OnlineSettings& on = sc.mission.online;
+    std::vector<world::TriangleMesh> meshes = world.triangle_meshes(1e-3);
+    if (sc.sim.ground_enabled) {  // the lidar sees the ground too; the map must not flee from it
+      world::TriangleMesh ground;
+      const double s = 1e4;
+      ground.vertices = {{-s, -s, 0.0}, {s, -s, 0.0}, {s, s, 0.0}, {-s, s, 0.0}};
+      ground.triangles = {{0, 1, 2}, {0, 2, 3}};
+      meshes.push_back(ground);
+    }
+    plan.lidar = std::make_unique<sensors::LidarScanner>(meshes, on.lidar);
+    plan.map = std::make_unique<mapping::OccupancyMap>(on.map);
+    plan.online = std::make_unique<planning::OnlineApfSource>(*plan.map, on.apf);
+    plan.escape = std::make_unique<planning::LocalMinimumEscape<planning::OnlineApfSource>>(
+        *plan.online, sc.mission.dynamic.apf, on.escape_params);
   }
   const int planner_every = steps_per(sc.mission.planner_rate_hz, dt);
 
@@ -191,6 +216,32 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
             [](const auto& a, const auto& b) { return a.start_s < b.start_s; });
   model::RotorVector effectiveness = model::RotorVector::Ones();
 
+  // Lidar faults: dropped beams become no-returns, spurious ones return at a random range.
+  sensors::Scan scan;
+  double next_scan_s = 0.0, lidar_time_s = 0.0, map_time_s = 0.0, apf_time_s = 0.0;
+  long long scans = 0, apf_cycles = 0;
+  const scenario::LidarFaults& lf = sc.faults.lidar;
+  const bool lidar_faults = lf.dropout_fraction > 0.0 || lf.spurious_fraction > 0.0;
+  std::mt19937_64 lidar_rng(sc.seed ^ 0x9e3779b97f4a7c15ULL);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto corrupt_scan = [&](sensors::Scan& sc_) {
+    const double r_min = sc.mission.online.lidar.range_min_m, r_max = sc.mission.online.lidar.range_max_m;
+    for (std::size_t b = 0; b < sc_.size(); ++b) {
+      const double u = unit(lidar_rng);
+      if (u < lf.dropout_fraction) {
+        if (sc_.is_return[b]) --sc_.return_count;
+        sc_.is_return[b] = 0;
+        sc_.range_m[b] = INFINITY;
+        sc_.point_world_m[b].setConstant(NAN);
+      } else if (u < lf.dropout_fraction + lf.spurious_fraction) {
+        if (!sc_.is_return[b]) ++sc_.return_count;
+        sc_.is_return[b] = 1;
+        sc_.range_m[b] = r_min + (r_max - r_min) * unit(lidar_rng);
+        sc_.point_world_m[b] = sc_.origin_world_m + sc_.range_m[b] * sc_.direction_world[b];
+      }
+    }
+  };
+
   const long long progress_every = std::max<long long>(1, n_steps / 100);
   long long k = 0;
   for (; k < n_steps; ++k) {
@@ -214,7 +265,19 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     if (plan.trajectory) {
       ref = plan.trajectory->evaluate(t);
     } else if (k % planner_every == 0) {
-      const planning::DesiredState& d = plan.dynamic->step(plan.dynamic->state().p_d, planner_every * dt, *plan.source);
+      const double dt_plan = planner_every * dt;
+      const Eigen::Vector3d q = plan.dynamic->state().p_d;
+      const auto p0 = Clock::now();
+      const planning::DesiredState& d =
+          !plan.online ? plan.dynamic->step(q, dt_plan, *plan.source)
+          : sc.mission.online.escape
+              ? (plan.online->update(q, dt_plan), plan.escape->update(q, plan.dynamic->goal(), dt_plan),
+                 plan.dynamic->step(q, dt_plan, *plan.escape))
+              : (plan.online->update(q, dt_plan), plan.dynamic->step(q, dt_plan, *plan.online));
+      if (plan.online) {
+        apf_time_s += std::chrono::duration<double>(Clock::now() - p0).count();
+        ++apf_cycles;
+      }
       ref.p = d.p_d;
       ref.v = d.v_d;
       ref.a = d.a_d;
@@ -228,6 +291,24 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       if (d.status == planning::ApfStatus::stuck) plan.planner_stuck = true;
     }
     max_ad = std::max(max_ad, ref.a.norm());
+
+    // 1b. Lidar and map (online missions): the scan is cast from the true pose.
+    if (plan.lidar && t >= next_scan_s - 1e-12) {
+      next_scan_s += 1.0 / sc.mission.online.lidar.rate_hz;
+      const auto l0 = Clock::now();
+      plan.lidar->scan(truth.p, truth.R, scan);
+      const auto l1 = Clock::now();
+      if (lidar_faults) corrupt_scan(scan);
+      plan.map->insert_scan(scan);
+      const auto l2 = Clock::now();
+      lidar_time_s += std::chrono::duration<double>(l1 - l0).count();
+      map_time_s += std::chrono::duration<double>(l2 - l1).count();
+      ++scans;
+      if (scans % 40 == 1) {  // one scan a second, thinned, for the plots
+        for (std::size_t b = 0; b < scan.size(); b += 4)
+          if (scan.is_return[b]) result.lidar_hits.push_back(scan.point_world_m[b]);
+      }
+    }
 
     // 2. Controller and allocation at their rates.
     if (k % inner_every == 0) {
@@ -370,6 +451,14 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     s.path_length_m = plan.path_length;
   }
   s.max_desired_acceleration_mps2 = max_ad;
+  if (plan.online) {
+    s.occupied_voxels = static_cast<long long>(plan.map->occupied_voxels());
+    s.local_minima_escaped = plan.escape->local_minima_escaped();
+    s.lidar_scan_us = scans ? 1e6 * lidar_time_s / scans : 0.0;
+    s.map_update_us = scans ? 1e6 * map_time_s / scans : 0.0;
+    s.apf_query_us = apf_cycles ? 1e6 * apf_time_s / apf_cycles : 0.0;
+    plan.map->occupied_voxel_centers(result.map_voxels);
+  }
   if (!end_status.empty()) {
     s.status = end_status;
   } else {
@@ -454,6 +543,11 @@ std::string Summary::to_json() const {
   kv("path_length_m", opt(path_length_m));
   kv("time_to_goal_s", opt(time_to_goal_s));
   kv("max_desired_acceleration_mps2", opt(max_desired_acceleration_mps2));
+  kv("occupied_voxels", occupied_voxels ? std::to_string(*occupied_voxels) : "null");
+  kv("local_minima_escaped", local_minima_escaped ? std::to_string(*local_minima_escaped) : "null");
+  kv("lidar_scan_us", opt(lidar_scan_us));
+  kv("map_update_us", opt(map_update_us));
+  kv("apf_query_us", opt(apf_query_us));
   kv("control_step_us", num(control_step_us), true);
   j << "}\n";
   return j.str();

@@ -10,8 +10,12 @@
 #include <vector>
 
 #include "geoflight/control/geometric_controller.hpp"
+#include "geoflight/mapping/occupancy_map.hpp"
 #include "geoflight/model/quadrotor.hpp"
 #include "geoflight/planning/apf_planner.hpp"
+#include "geoflight/planning/local_minimum.hpp"
+#include "geoflight/planning/online_apf.hpp"
+#include "geoflight/sensors/lidar.hpp"
 #include "geoflight/sim/disturbance.hpp"
 #include "geoflight/sim/quadrotor_sim.hpp"
 #include "geoflight/world/obstacle.hpp"
@@ -28,6 +32,17 @@ enum class MissionKind {
   kWaypoints,   ///< a minimum-jerk trajectory through the given timed waypoints
   kApfOffline,  ///< the paper's VI-A chart: APF waypoints -> minimum-jerk trajectory
   kApfDynamic,  ///< end of VI-A: the APF force is the desired velocity, stepped in the loop
+  kApfOnline,   ///< VII-B: the dynamic APF against an OctoMap built in flight from the lidar
+};
+
+/// kApfOnline: the sensor, the map and the map-based repulsion. The planner never sees the
+/// true obstacles; they only feed the lidar and the collision check.
+struct OnlineSettings {
+  sensors::LidarParams lidar = sensors::LidarParams::paper_planar();  ///< Table VII
+  mapping::OccupancyMapParams map;
+  planning::OnlineApfParams apf;
+  bool escape = true;  ///< local-minimum escape (vortex field), beyond the paper
+  planning::LocalMinimumParams escape_params;
 };
 
 struct TimedWaypoint {
@@ -43,7 +58,8 @@ struct Mission {
   double goal_tolerance_m = 0.05;        ///< a goal is reached within this distance
   double yaw_rad = 0.0;                  ///< desired heading of APF missions
   planning::OfflinePlannerParams offline;  ///< kApfOffline
-  planning::DynamicApfParams dynamic;      ///< kApfDynamic
+  planning::DynamicApfParams dynamic;      ///< kApfDynamic, kApfOnline
+  OnlineSettings online;                   ///< kApfOnline
   double planner_rate_hz = 100.0;          ///< kApfDynamic: how often the APF is stepped
   /// kApfOffline: the minimum-jerk trajectory is fitted through the APF waypoints taken this
   /// far apart in time (plus the last one). The APF path has kinks (the switch of eq. 18 at

@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "geoflight/io/csv_log.hpp"
 #include "geoflight/scenario/scenario.hpp"
@@ -39,6 +40,11 @@ struct Summary {
   std::optional<double> time_to_goal_s;       ///< when the last goal was first reached
   std::optional<double> max_desired_acceleration_mps2;  ///< peak |a_d| of the reference
   double control_step_us = 0.0;               ///< mean wall time of controller + allocation
+  std::optional<long long> occupied_voxels;   ///< online missions: the map at the end
+  std::optional<int> local_minima_escaped;    ///< online missions with the escape
+  std::optional<double> lidar_scan_us;        ///< mean wall time of one scan
+  std::optional<double> map_update_us;        ///< mean wall time of inserting one scan
+  std::optional<double> apf_query_us;         ///< mean wall time of one planner cycle
 
   std::string to_json() const;
   bool success() const { return status == "success"; }
@@ -53,6 +59,8 @@ struct RunOptions {
 struct RunResult {
   Summary summary;
   io::CsvLog log{{}};
+  std::vector<Eigen::Vector3d> map_voxels;  ///< online missions: occupied voxel centres at the end
+  std::vector<Eigen::Vector3d> lidar_hits;  ///< online missions: a sample of the returns, world frame
 };
 
 RunResult run(const scenario::Scenario& sc, const RunOptions& options = {});

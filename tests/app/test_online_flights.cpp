@@ -1,0 +1,68 @@
+// Section VII-B in closed loop: lidar -> OctoMap -> online APF, the planner blind to the truth.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "geoflight/scenario/scenario.hpp"
+#include "geoflight/sim/runner.hpp"
+
+using namespace geoflight;
+
+namespace {
+std::string data(const std::string& name) { return std::string(GEOFLIGHT_DATA_DIR) + "/" + name; }
+}  // namespace
+
+TEST(OnlineFlights, CityMissionReachesAllFourGoalsInOrder) {
+  const sim::RunResult r = sim::run(scenario::load_scenario(data("city.yaml")));
+  const sim::Summary& s = r.summary;
+  EXPECT_EQ(s.status, "success") << s.status_detail;
+  EXPECT_EQ(s.goals_reached, 4);
+  EXPECT_EQ(s.goals_total, 4);
+  EXPECT_EQ(s.collisions, 0);
+  ASSERT_TRUE(s.min_clearance_m.has_value());
+  EXPECT_GE(*s.min_clearance_m, 0.3);
+  ASSERT_TRUE(s.local_minima_escaped.has_value());
+  EXPECT_GE(*s.local_minima_escaped, 1);  // the gas station's local minimum, escaped
+  ASSERT_TRUE(s.occupied_voxels.has_value());
+  EXPECT_GT(*s.occupied_voxels, 1000);
+  EXPECT_EQ(static_cast<long long>(r.map_voxels.size()), *s.occupied_voxels);
+  for (const auto& v : r.map_voxels) ASSERT_LT(v.z(), -0.15 + 0.05 + 1e-9);  // no ground voxel
+}
+
+TEST(OnlineFlights, WithoutTheEscapeTheCityStallsAsInThePaper) {
+  const sim::RunResult r = sim::run(scenario::load_scenario(data("city.yaml"), {"mission.escape.enabled=false"}),
+                                    sim::RunOptions{90.0, {}});
+  EXPECT_NE(r.summary.status, "success");
+  EXPECT_EQ(r.summary.goals_reached, 3);  // (0,0), (20,-15), (20,-13); never (30,-13)
+  EXPECT_EQ(r.summary.collisions, 0);
+}
+
+TEST(OnlineFlights, GazeboOnlineReachesTheGoal) {
+  const sim::Summary s = sim::run(scenario::load_scenario(data("gazebo_online.yaml"))).summary;
+  EXPECT_EQ(s.status, "success") << s.status_detail;
+  EXPECT_EQ(s.collisions, 0);
+  EXPECT_GT(*s.min_clearance_m, 0.0);
+}
+
+TEST(OnlineFlights, TwentyPercentOfBeamsDroppedStillNoCollision) {
+  const sim::Summary s =
+      sim::run(scenario::load_scenario(data("city.yaml"), {"faults.lidar={dropout_fraction: 0.2}"})).summary;
+  EXPECT_EQ(s.collisions, 0) << s.status_detail;
+  EXPECT_NE(s.status, "collision");
+}
+
+TEST(OnlineFlights, BlindLidarOrEmptyWorldLeavesTheLoopFiniteAndTruthful) {
+  // Every beam dropped: an empty map; the vehicle flies the attractive field alone.
+  const sim::RunResult r = sim::run(
+      scenario::load_scenario(data("gazebo_online.yaml"), {"faults.lidar={dropout_fraction: 1.0}"}),
+      sim::RunOptions{20.0, {}});
+  EXPECT_EQ(*r.summary.occupied_voxels, 0);
+  EXPECT_TRUE(r.summary.status == "collision" || r.summary.status == "timeout" || r.summary.status == "success")
+      << r.summary.status;
+  EXPECT_FALSE(r.summary.status_detail.empty());
+  // No obstacles at all: nothing to map, nothing to hit.
+  const sim::RunResult e = sim::run(scenario::load_scenario(data("gazebo_online.yaml"), {"obstacles=[]"}));
+  EXPECT_EQ(e.summary.status, "success") << e.summary.status_detail;
+  EXPECT_EQ(*e.summary.occupied_voxels, 0);
+}
