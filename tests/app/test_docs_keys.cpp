@@ -155,6 +155,23 @@ obstacles:
      scale: 1}
 )";
 
+constexpr const char* kEveryKeyOnline = R"(
+frame: NED
+mission:
+  type: apf_online
+  goals: [[0, 0, -1], [20, -15, -1]]
+  apf: {k_a: 0.5, k_r: 0.05, eta0_m: 5.5}
+  planner: {dt_s: 0.01, max_speed_mps: 1.5}
+  online: {mode: normalised_sum, smoothing_time_constant_s: 0.05, below_start_m: 0.35, below_end_m: 0.65,
+           max_force: 10, max_rate_per_s: 100}
+  escape: {enabled: true, vortex_gain: 1.5, release_distance_m: 0.5, escape_timeout_s: 60, probe_distance_m: 1.5}
+lidar: {rate_hz: 40, beams_per_layer: 720, layers_deg: [0], range_min_m: 0.25, range_max_m: 30, resolution_m: 0.01,
+        noise_sigma_m: 0.01, mount_position_m: [0, 0, 0.0455], upside_down: true}
+map: {resolution_m: 0.1, insert_max_range_m: 30, clear_range_m: 6, clear_every_n_scans: 4, ground_clearance_m: 0.15}
+obstacles:
+  - {name: c, type: cylinder, center_m: [10, -7], radius_m: 0.5, height_m: 3}
+)";
+
 }  // namespace
 
 TEST(DocsKeys, EveryShippedScenarioLoads) {
@@ -179,6 +196,7 @@ TEST(DocsKeys, ReferenceMatchesEveryLoaderBranch) {
   ASSERT_TRUE(fs::is_regular_file(kReference)) << kReference << " is missing";
   ASSERT_NO_THROW(geoflight::scenario::parse_scenario(kEveryKeyWaypoints, "every_key_waypoints.yaml"));
   ASSERT_NO_THROW(geoflight::scenario::parse_scenario(kEveryKeyApf, "every_key_apf.yaml"));
+  ASSERT_NO_THROW(geoflight::scenario::parse_scenario(kEveryKeyOnline, "every_key_online.yaml"));
   const std::set<std::string> documented = documented_table_keys(read_text(kReference));
   const std::vector<std::string> accepted = accepted_keys();
   std::vector<std::string> undocumented;
