@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <set>
 #include <string>
+#include <tuple>
+
+#include "geoflight/world/obstacle_world.hpp"
 
 #include "geoflight/scenario/scenario.hpp"
 #include "geoflight/sim/runner.hpp"
@@ -11,10 +16,16 @@ using namespace geoflight;
 
 namespace {
 std::string data(const std::string& name) { return std::string(GEOFLIGHT_DATA_DIR) + "/" + name; }
+
+/// The city flight takes seconds: fly it once for the tests that read it.
+const sim::RunResult& city_run() {
+  static const sim::RunResult r = sim::run(scenario::load_scenario(data("city.yaml")));
+  return r;
+}
 }  // namespace
 
 TEST(OnlineFlights, CityMissionReachesAllFourGoalsInOrder) {
-  const sim::RunResult r = sim::run(scenario::load_scenario(data("city.yaml")));
+  const sim::RunResult& r = city_run();
   const sim::Summary& s = r.summary;
   EXPECT_EQ(s.status, "success") << s.status_detail;
   EXPECT_EQ(s.goals_reached, 4);
@@ -65,4 +76,36 @@ TEST(OnlineFlights, BlindLidarOrEmptyWorldLeavesTheLoopFiniteAndTruthful) {
   const sim::RunResult e = sim::run(scenario::load_scenario(data("gazebo_online.yaml"), {"obstacles=[]"}));
   EXPECT_EQ(e.summary.status, "success") << e.summary.status_detail;
   EXPECT_EQ(*e.summary.occupied_voxels, 0);
+}
+
+TEST(OnlineFlights, MapAfterTheCityFlightAgreesWithTheSurfacesTheLidarSaw) {
+  const scenario::Scenario sc = scenario::load_scenario(data("city.yaml"));
+  const sim::RunResult& r = city_run();
+  world::ObstacleWorld truth;
+  for (const auto& o : sc.obstacles) truth.add(o);
+  const double res = sc.mission.online.map.resolution_m;
+  // Precision: an occupied voxel's centre lies within one voxel of a true surface.
+  std::size_t near_surface = 0;
+  for (const auto& v : r.map_voxels)
+    if (std::abs(truth.min_distance(v, 0.0)) <= res || truth.inside(v)) ++near_surface;
+  const double precision = static_cast<double>(near_surface) / r.map_voxels.size();
+  // Recall: the voxel of a lidar return off the ground is occupied.
+  std::set<std::tuple<long, long, long>> occupied;
+  auto key = [&](const Eigen::Vector3d& p) {
+    return std::make_tuple(std::lround(std::floor(p.x() / res)), std::lround(std::floor(p.y() / res)),
+                           std::lround(std::floor(p.z() / res)));
+  };
+  for (const auto& v : r.map_voxels) occupied.insert(key(v));
+  std::size_t hits = 0, found = 0;
+  for (const auto& h : r.lidar_hits) {
+    if (h.z() > -sc.mission.online.map.ground_clearance_m - res) continue;  // ground band: never mapped
+    ++hits;
+    found += occupied.count(key(h));
+  }
+  const double recall = hits ? static_cast<double>(found) / hits : 0.0;
+  std::printf("map after the city flight: %zu voxels, precision %.4f, recall %.4f over %zu returns\n",
+              r.map_voxels.size(), precision, recall, hits);
+  EXPECT_GE(precision, 0.95);
+  EXPECT_GE(recall, 0.95);
+  EXPECT_GT(hits, 1000u);
 }
