@@ -259,7 +259,8 @@ def plot_xyz(ax, t, comps, unit, title, norm=False, labels=AXIS_LABEL, clip=Fals
 
 def finish(fig, axes, path, suptitle):
     for ax in axes:
-        ax.legend(fontsize=8, loc="best")
+        # "best" scans every point for overlaps: seconds for a long log.
+        ax.legend(fontsize=8, loc="best" if len(ax.lines) * len(ax.lines[0].get_xdata()) < 20000 else "upper right")
     axes[-1].set_xlabel("time t (s)")
     fig.suptitle(suptitle, fontsize=12)
     fig.tight_layout()
@@ -464,11 +465,17 @@ def fig_top_view(log, out, tag, obstacles, goals, start, log_dir):
         if len(obstacles) > 10 and size < 0.06 * view_span:  # many small ones (parking blocks) would crowd it
             continue
         ax.annotate(f"{o['name']}\ntop {top:.1f} m", (ctr[1], ctr[0]), fontsize=7, ha="center", va="center")
-    for fname, label, color in (("map_voxels.csv", "map voxels", "tab:purple"),
-                                ("lidar_hits.csv", "lidar hits", "tab:cyan")):
-        pts = read_points(os.path.join(log_dir, fname))
-        if pts is not None and len(pts):
-            ax.scatter(pts[:, 1], pts[:, 0], s=2, color=color, alpha=0.5, label=f"{label} ({len(pts)})")
+    # Lidar hits under the map voxels; ground hits (a tilted planar lidar sweeps the ground
+    # far away) are left out: they are not obstacles and would stretch the view.
+    hits = read_points(os.path.join(log_dir, "lidar_hits.csv"))
+    if hits is not None and len(hits):
+        above = hits[hits[:, 2] < -0.05]
+        ax.scatter(above[:, 1], above[:, 0], s=2, color="tab:cyan", alpha=0.6, zorder=2,
+                   label=f"lidar hits ({len(above)}; {len(hits) - len(above)} ground hits not shown)")
+    voxels = read_points(os.path.join(log_dir, "map_voxels.csv"))
+    if voxels is not None and len(voxels):
+        ax.scatter(voxels[:, 1], voxels[:, 0], s=1.5, marker="s", color="tab:purple", alpha=0.7, zorder=2.5,
+                   label=f"occupied map voxels ({len(voxels)})")
     # The flown path coloured by altitude: a top view alone cannot tell passing over an obstacle
     # from passing through it.
     pts = np.column_stack([log["p_y_m"], log["p_x_m"]])
@@ -489,7 +496,7 @@ def fig_top_view(log, out, tag, obstacles, goals, start, log_dir):
     ax.set_ylabel("north x (m)")
     ax.set_title(f"{tag}: top view (north up, east right)")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=3, frameon=False)
     fig.tight_layout()
     path = os.path.join(out, "top_view.png")
     fig.savefig(path, dpi=110)
