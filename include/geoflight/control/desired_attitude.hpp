@@ -35,29 +35,32 @@ inline DesiredAttitude desired_attitude(const Eigen::Vector3d& F, const Eigen::V
   Eigen::Vector3d xc(c, s, 0.0);
   Eigen::Vector3d dxc = dpsi * Eigen::Vector3d(-s, c, 0.0);
   Eigen::Vector3d ddxc = ddpsi * Eigen::Vector3d(-s, c, 0.0) - dpsi * dpsi * xc;
-  if (b3.u.cross(xc).norm() < kSingular) {
+  Eigen::Vector3d C = b3.u.cross(xc);
+  if (C.squaredNorm() < kSingular * kSingular) {
     out.heading_singular = true;
     xc = fallback_heading;
     // A fallback parallel to z_b,d too: any axis orthogonal to it will do.
-    if (b3.u.cross(xc).norm() < kSingular) xc = b3.u.unitOrthogonal();
+    if (b3.u.cross(xc).squaredNorm() < kSingular * kSingular) xc = b3.u.unitOrthogonal();
     dxc.setZero();
     ddxc.setZero();
+    C = b3.u.cross(xc);
   }
-  const Eigen::Vector3d C = b3.u.cross(xc);
   const Eigen::Vector3d dC = b3.du.cross(xc) + b3.u.cross(dxc);
   const Eigen::Vector3d ddC = b3.ddu.cross(xc) + 2.0 * b3.du.cross(dxc) + b3.u.cross(ddxc);
   const math::UnitVectorDerivatives b2 = math::normalize_with_derivatives(C, dC, ddC);
   const Eigen::Vector3d b1 = b2.u.cross(b3.u);
-  const Eigen::Vector3d db1 = b2.du.cross(b3.u) + b2.u.cross(b3.du);
-  const Eigen::Vector3d ddb1 = b2.ddu.cross(b3.u) + 2.0 * b2.du.cross(b3.du) + b2.u.cross(b3.ddu);
   out.R_d.col(0) = b1;
   out.R_d.col(1) = b2.u;
   out.R_d.col(2) = b3.u;
-  // omega_d = vee(R_d^T R_d'): R_d^T R_d' is skew, so each component is one dot product.
-  out.omega_d = Eigen::Vector3d(b3.u.dot(b2.du), b1.dot(b3.du), b2.u.dot(db1));
-  // omega_dot_d = vee(R_d^T R_d'') (the S(omega_d)^2 part is symmetric and drops out).
-  out.omega_dot_d = 0.5 * Eigen::Vector3d(b3.u.dot(b2.ddu) - b2.u.dot(b3.ddu), b1.dot(b3.ddu) - b3.u.dot(ddb1),
-                                          b2.u.dot(ddb1) - b1.dot(b2.ddu));
+  // omega_d = vee(R_d^T R_d'): R_d^T R_d' is skew, so each component is one dot product
+  // (b1 . b2' = -b2 . b1' since b1 . b2 = 0).
+  out.omega_d = Eigen::Vector3d(b3.u.dot(b2.du), b1.dot(b3.du), -b1.dot(b2.du));
+  // R_d' = R_d S(omega_d) gives b1' without differentiating the cross product.
+  const Eigen::Vector3d db1 = out.omega_d.z() * b2.u - out.omega_d.y() * b3.u;
+  // omega_dot_d = vee(R_d^T R_d''), its skew part; the second derivatives of b_i . b_j = 0
+  // turn each component into one second-derivative dot product plus one first-derivative one.
+  out.omega_dot_d = Eigen::Vector3d(b3.u.dot(b2.ddu) + b2.du.dot(b3.du), b1.dot(b3.ddu) + db1.dot(b3.du),
+                                    -b1.dot(b2.ddu) - db1.dot(b2.du));
   return out;
 }
 

@@ -96,6 +96,7 @@ class GeometricController {
       throw std::invalid_argument("controller: thrust_max_N must exceed thrust_min_N");
     last_.wrench.u_T_N = std::clamp(m_ * g_, params_.thrust_min_N, params_.thrust_max_N);
     tan_max_tilt_ = std::tan(params_.max_tilt_rad);
+    kp_over_kv_ = params_.gains.K_p.cwiseQuotient(params_.gains.K_v);
     const Eigen::Matrix4d A = model::allocation_matrix(nominal);
     for (int k = 0; k < 3; ++k) {
       tau_max_(k) = 0.0;
@@ -142,17 +143,17 @@ class GeometricController {
     last_.e_v = e_v;
     const GeometricGains& k = params_.gains;
     // r = K_v^-1 K_p e_p: the speed at which the position term alone would fly home.
-    Eigen::Vector3d r = k.K_p.cwiseProduct(e_p).cwiseQuotient(k.K_v);
-    Eigen::Vector3d dr = k.K_p.cwiseProduct(e_v).cwiseQuotient(k.K_v);
-    const double r_norm = r.norm();
-    if (r_norm > params_.max_approach_speed_mps) {
+    Eigen::Vector3d r = kp_over_kv_.cwiseProduct(e_p);
+    Eigen::Vector3d dr = kp_over_kv_.cwiseProduct(e_v);
+    if (r.squaredNorm() > params_.max_approach_speed_mps * params_.max_approach_speed_mps) {
+      const double r_norm = r.norm();
       const Eigen::Vector3d n = r / r_norm;
       const double scale = params_.max_approach_speed_mps / r_norm;
       dr = scale * (dr - n * n.dot(dr));
       r *= scale;
       outer_status_ |= kStatusPositionErrorSaturated;
     }
-    if (e_v.norm() > params_.max_velocity_error_mps) {
+    if (e_v.squaredNorm() > params_.max_velocity_error_mps * params_.max_velocity_error_mps) {
       e_v *= params_.max_velocity_error_mps / e_v.norm();
       outer_status_ |= kStatusVelocityErrorSaturated;
     }
@@ -179,9 +180,9 @@ class GeometricController {
       outer_status_ |= kStatusTiltLimited;
     }
     const double max_horizontal = F.z() * tan_max_tilt_;
-    const double horizontal = F.head<2>().norm();
-    if (horizontal > max_horizontal) {
-      F.head<2>() *= max_horizontal / horizontal;
+    const double horizontal2 = F.head<2>().squaredNorm();
+    if (horizontal2 > max_horizontal * max_horizontal) {
+      F.head<2>() *= max_horizontal / std::sqrt(horizontal2);
       outer_status_ |= kStatusTiltLimited;
     }
     if (outer_status_ & kStatusTiltLimited) {
@@ -190,7 +191,7 @@ class GeometricController {
     }
     // Thrust guard: |F_d| within what the rotors give, keeping the vertical part (altitude)
     // and shortening the horizontal part.
-    if (F.norm() > params_.thrust_max_N) {
+    if (F.squaredNorm() > params_.thrust_max_N * params_.thrust_max_N) {
       const double vertical = std::min(F.z(), params_.thrust_max_N);
       const double room = std::sqrt(params_.thrust_max_N * params_.thrust_max_N - vertical * vertical);
       const double h = F.head<2>().norm();
@@ -224,7 +225,8 @@ class GeometricController {
     const Eigen::Matrix3d& R = x.R;
     const Eigen::Matrix3d& Rd = last_.R_d;
     const Eigen::Matrix3d RtRd = R.transpose() * Rd;
-    const Eigen::Vector3d e_R = 0.5 * math::vee(Rd.transpose() * R - RtRd);
+    // e_R = (R_d^T R - R^T R_d)^vee / 2 and R_d^T R = (R^T R_d)^T: one product, not two.
+    const Eigen::Vector3d e_R = -math::vee(RtRd);
     const Eigen::Vector3d omega_d_body = RtRd * last_.omega_d;
     const Eigen::Vector3d e_omega = x.omega - omega_d_body;
     const GeometricGains& k = params_.gains;
@@ -280,7 +282,9 @@ class GeometricController {
  private:
   /// Finite, and R a rotation: anything else is a corrupted state, not a flight condition.
   static bool state_finite(const sim::RigidBodyState& x) noexcept {
-    if (!(x.p.allFinite() && x.v.allFinite() && x.R.allFinite() && x.omega.allFinite())) return false;
+    // One sum carries any NaN or Inf (or an overflow, equally unusable) of the 18 numbers.
+    const double sum = x.p.sum() + x.v.sum() + x.R.sum() + x.omega.sum();
+    if (!std::isfinite(sum)) return false;
     const Eigen::Matrix3d E = x.R.transpose() * x.R - Eigen::Matrix3d::Identity();
     return E.squaredNorm() < 1e-6 && x.R.determinant() > 0.0;
   }
@@ -316,6 +320,7 @@ class GeometricController {
   Eigen::Vector3d tau_e_hat_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d tau_max_ = Eigen::Vector3d::Zero();
   double tan_max_tilt_ = 1.0;
+  Eigen::Vector3d kp_over_kv_ = Eigen::Vector3d::Ones();  ///< K_v^-1 K_p, for the approach-speed saturation
   ControllerOutput last_;
   trajectory::FlatReference last_ref_{};
   bool have_ref_ = false;
