@@ -204,10 +204,10 @@ void read_mission(const Section& m, Scenario& sc) {
   if (m.has("online")) {
     const Section o = m.child("online");
     const std::string mode = o.choice("mode", {"normalised_sum", "point_sum", "area_weighted", "nearest"}, "normalised_sum");
-    on.apf.mode = mode == "point_sum"       ? planning::OnlineRepulsionMode::kPointSum
-                  : mode == "area_weighted" ? planning::OnlineRepulsionMode::kAreaWeighted
-                  : mode == "nearest"       ? planning::OnlineRepulsionMode::kNearest
-                                            : planning::OnlineRepulsionMode::kNormalisedSum;
+    on.apf.mode = mode == "point_sum"       ? mapping::OnlineRepulsionMode::kPointSum
+                  : mode == "area_weighted" ? mapping::OnlineRepulsionMode::kAreaWeighted
+                  : mode == "nearest"       ? mapping::OnlineRepulsionMode::kNearest
+                                            : mapping::OnlineRepulsionMode::kNormalisedSum;
     on.apf.smoothing_time_constant_s = o.number_or("smoothing_time_constant_s", on.apf.smoothing_time_constant_s, 0, 10);
     on.apf.below_start_m = o.number_or("below_start_m", on.apf.below_start_m, 0, 100);
     on.apf.below_end_m = o.number_or("below_end_m", on.apf.below_end_m, 0, kInf);

@@ -18,7 +18,7 @@
 #include "geoflight/trajectory/min_jerk.hpp"
 #include "geoflight/mapping/occupancy_map.hpp"
 #include "geoflight/planning/local_minimum.hpp"
-#include "geoflight/planning/online_apf.hpp"
+#include "geoflight/mapping/online_apf.hpp"
 #include "geoflight/sensors/lidar.hpp"
 #include "geoflight/world/obstacle_world.hpp"
 
@@ -59,8 +59,8 @@ struct ReferencePlan {
   // Online: lidar over the true world, the map it builds, and the map-based repulsion.
   std::unique_ptr<sensors::LidarScanner> lidar;
   std::unique_ptr<mapping::OccupancyMap> map;
-  std::unique_ptr<planning::OnlineApfSource> online;
-  std::unique_ptr<planning::LocalMinimumEscape<planning::OnlineApfSource>> escape;
+  std::unique_ptr<mapping::OnlineApfSource> online;
+  std::unique_ptr<planning::LocalMinimumEscape<mapping::OnlineApfSource>> escape;
   double max_repulsive = 0.0;
   double path_length = 0.0;
   bool planner_stuck = false;
@@ -147,8 +147,8 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     }
     plan.lidar = std::make_unique<sensors::LidarScanner>(meshes, on.lidar);
     plan.map = std::make_unique<mapping::OccupancyMap>(on.map);
-    plan.online = std::make_unique<planning::OnlineApfSource>(*plan.map, on.apf);
-    plan.escape = std::make_unique<planning::LocalMinimumEscape<planning::OnlineApfSource>>(
+    plan.online = std::make_unique<mapping::OnlineApfSource>(*plan.map, on.apf);
+    plan.escape = std::make_unique<planning::LocalMinimumEscape<mapping::OnlineApfSource>>(
         *plan.online, sc.mission.dynamic.apf, on.escape_params);
   }
   const int planner_every = steps_per(sc.mission.planner_rate_hz, dt);

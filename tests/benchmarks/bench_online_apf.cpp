@@ -13,7 +13,7 @@
 #include "geoflight/math/so3.hpp"
 #include "geoflight/planning/apf_planner.hpp"
 #include "geoflight/planning/local_minimum.hpp"
-#include "geoflight/planning/online_apf.hpp"
+#include "geoflight/mapping/online_apf.hpp"
 #include "geoflight/scenario/scenario.hpp"
 #include "geoflight/sensors/lidar.hpp"
 #include "geoflight/world/obstacle_world.hpp"
@@ -58,43 +58,43 @@ const OccupancyMap& city_map() {
 
 const Eigen::Vector3d kInFront(22.1, -13.0, -1.0);  // where the pure APF stalls, 0.9 m off the shop
 
-gp::OnlineApfParams params(gp::OnlineRepulsionMode mode) {
-  gp::OnlineApfParams p;
+geoflight::mapping::OnlineApfParams params(geoflight::mapping::OnlineRepulsionMode mode) {
+  geoflight::mapping::OnlineApfParams p;
   p.mode = mode;
   return p;
 }
 
 // Map unchanged between queries: the range walk is reused (what most 100 Hz cycles between
 // 40 Hz scans see); walk_margin_m = 0 redoes the walk every query (what a cycle after a scan pays).
-void query_bench(benchmark::State& state, gp::OnlineRepulsionMode mode, double walk_margin_m = 0.2) {
-  gp::OnlineApfParams p = params(mode);
+void query_bench(benchmark::State& state, geoflight::mapping::OnlineRepulsionMode mode, double walk_margin_m = 0.2) {
+  geoflight::mapping::OnlineApfParams p = params(mode);
   p.walk_margin_m = walk_margin_m;
-  const gp::OnlineApfSource src(city_map(), p);
+  const geoflight::mapping::OnlineApfSource src(city_map(), p);
   std::size_t n = 0;
   for (auto _ : state) {
-    const gp::OnlineRepulsion r = src.query(kInFront);
+    const geoflight::mapping::OnlineRepulsion r = src.query(kInFront);
     benchmark::DoNotOptimize(r.raw);
     n = r.voxels_in_range;
   }
   state.counters["voxels_in_range"] = static_cast<double>(n);
   state.counters["map_voxels"] = static_cast<double>(city_map().occupied_voxels());
 }
-void BM_OnlineApfQueryNormalisedSum(benchmark::State& s) { query_bench(s, gp::OnlineRepulsionMode::kNormalisedSum); }
+void BM_OnlineApfQueryNormalisedSum(benchmark::State& s) { query_bench(s, geoflight::mapping::OnlineRepulsionMode::kNormalisedSum); }
 void BM_OnlineApfQueryNormalisedSumWithWalk(benchmark::State& s) {
-  query_bench(s, gp::OnlineRepulsionMode::kNormalisedSum, 0.0);
+  query_bench(s, geoflight::mapping::OnlineRepulsionMode::kNormalisedSum, 0.0);
 }
-void BM_OnlineApfQueryPointSum(benchmark::State& s) { query_bench(s, gp::OnlineRepulsionMode::kPointSum); }
-void BM_OnlineApfQueryNearest(benchmark::State& s) { query_bench(s, gp::OnlineRepulsionMode::kNearest); }
+void BM_OnlineApfQueryPointSum(benchmark::State& s) { query_bench(s, geoflight::mapping::OnlineRepulsionMode::kPointSum); }
+void BM_OnlineApfQueryNearest(benchmark::State& s) { query_bench(s, geoflight::mapping::OnlineRepulsionMode::kNearest); }
 
 // One planner cycle as the runner will run it: update (query + filter), the escape's update,
 // DynamicApf::step through the escape wrapper.
 void BM_OnlineApfPlannerCycle(benchmark::State& state) {
-  gp::OnlineApfSource src(city_map(), params(gp::OnlineRepulsionMode::kNormalisedSum));
+  geoflight::mapping::OnlineApfSource src(city_map(), params(geoflight::mapping::OnlineRepulsionMode::kNormalisedSum));
   gp::DynamicApfParams dp;
   dp.apf.attractive.k_a = 0.5;
   dp.apf.repulsive = {0.05, 5.5, 3};
   dp.max_speed_mps = 1.5;
-  gp::LocalMinimumEscape<gp::OnlineApfSource> escape(src, dp.apf);
+  gp::LocalMinimumEscape<geoflight::mapping::OnlineApfSource> escape(src, dp.apf);
   gp::DynamicApf apf(dp);
   apf.reset(kInFront, Eigen::Vector3d(30, -13, -1));
   for (auto _ : state) {

@@ -19,7 +19,7 @@
 #include "geoflight/math/so3.hpp"
 #include "geoflight/planning/apf_planner.hpp"
 #include "geoflight/planning/local_minimum.hpp"
-#include "geoflight/planning/online_apf.hpp"
+#include "geoflight/mapping/online_apf.hpp"
 #include "geoflight/scenario/scenario.hpp"
 #include "geoflight/sensors/lidar.hpp"
 #include "geoflight/world/obstacle_world.hpp"
@@ -76,7 +76,7 @@ struct Rig {
 
 struct FlightOptions {
   gp::DynamicApfParams apf;
-  gp::OnlineApfParams online;
+  geoflight::mapping::OnlineApfParams online;
   bool escape = false;
   double t_max_s = 60.0;
   double wobble_rad = 0.0;  // attitude oscillation amplitude (0: level, as the brief asks)
@@ -96,8 +96,8 @@ struct FlightResult {
 
 FlightResult fly(Rig& rig, const Eigen::Vector3d& start, const std::vector<Eigen::Vector3d>& goals,
                  const FlightOptions& o) {
-  gp::OnlineApfSource online(rig.map, o.online);
-  gp::LocalMinimumEscape<gp::OnlineApfSource> escape(online, o.apf.apf);
+  geoflight::mapping::OnlineApfSource online(rig.map, o.online);
+  gp::LocalMinimumEscape<geoflight::mapping::OnlineApfSource> escape(online, o.apf.apf);
   gp::DynamicApf apf(o.apf);
   apf.reset(start, goals.front());
   FlightResult r;
@@ -113,7 +113,7 @@ FlightResult fly(Rig& rig, const Eigen::Vector3d& start, const std::vector<Eigen
       rig.sense(q, R);
       next_scan += scan_period;
     }
-    const gp::OnlineRepulsion& rep = online.update(q, dt);
+    const geoflight::mapping::OnlineRepulsion& rep = online.update(q, dt);
     r.max_voxels_in_range = std::max(r.max_voxels_in_range, rep.voxels_in_range);
     r.min_map_clearance_m = std::min(r.min_map_clearance_m, rep.min_eta_m);
     const gp::DesiredState& d = o.escape ? (escape.update(q, apf.goal(), dt), apf.step(q, dt, escape))

@@ -10,7 +10,7 @@
 
 #include "geoflight/mapping/occupancy_map.hpp"
 #include "geoflight/planning/apf_planner.hpp"
-#include "geoflight/planning/online_apf.hpp"
+#include "geoflight/mapping/online_apf.hpp"
 #include "geoflight/sensors/lidar.hpp"
 
 namespace {
@@ -51,8 +51,8 @@ std::vector<Eigen::Vector3d> wall_points(double z0, double z1) {
   return pts;
 }
 
-gp::OnlineApfParams source_params(gp::OnlineRepulsionMode mode) {
-  gp::OnlineApfParams p;
+geoflight::mapping::OnlineApfParams source_params(geoflight::mapping::OnlineRepulsionMode mode) {
+  geoflight::mapping::OnlineApfParams p;
   p.repulsive = {0.07, 2.5, 3};
   p.mode = mode;
   p.smoothing_time_constant_s = 0.0;
@@ -69,10 +69,10 @@ TEST(OnlineApfSource, NormalisedSumDoesNotDependOnResolutionThePointSumDoes) {
   for (int i = 0; i < 2; ++i) {
     OccupancyMap map(map_params(res[i]));
     mark(map, wall_points(-3.0, -0.4));
-    const gp::OnlineApfSource n(map, source_params(gp::OnlineRepulsionMode::kNormalisedSum));
-    const gp::OnlineApfSource s(map, source_params(gp::OnlineRepulsionMode::kPointSum));
+    const geoflight::mapping::OnlineApfSource n(map, source_params(geoflight::mapping::OnlineRepulsionMode::kNormalisedSum));
+    const geoflight::mapping::OnlineApfSource s(map, source_params(geoflight::mapping::OnlineRepulsionMode::kPointSum));
     normalised[i] = n.query(q).raw;
-    const gp::OnlineRepulsion rs = s.query(q);
+    const geoflight::mapping::OnlineRepulsion rs = s.query(q);
     sum[i] = rs.raw;
     used[i] = rs.voxels_used;
   }
@@ -89,15 +89,15 @@ TEST(OnlineApfSource, NormalisedMagnitudeIsTheNearestPointsAndOppositeWallsCance
   std::vector<Eigen::Vector3d> pts = wall_points(-1.6, -1.4);
   for (const Eigen::Vector3d& p : wall_points(-1.6, -1.4)) pts.emplace_back(-p.x() + 2.0, p.y(), p.z());  // x = -1.02
   mark(map, pts);
-  gp::OnlineApfParams p = source_params(gp::OnlineRepulsionMode::kNormalisedSum);
-  const gp::OnlineApfSource src(map, p);
-  const gp::OnlineApfSource nearest(map, source_params(gp::OnlineRepulsionMode::kNearest));
+  geoflight::mapping::OnlineApfParams p = source_params(geoflight::mapping::OnlineRepulsionMode::kNormalisedSum);
+  const geoflight::mapping::OnlineApfSource src(map, p);
+  const geoflight::mapping::OnlineApfSource nearest(map, source_params(geoflight::mapping::OnlineRepulsionMode::kNearest));
   // Midway between the walls (x = 1): they cancel, in the sum as in the paper's.
-  const gp::OnlineRepulsion mid = src.query({1.0, 0.0, -1.5});
+  const geoflight::mapping::OnlineRepulsion mid = src.query({1.0, 0.0, -1.5});
   EXPECT_LT(std::abs(mid.raw.x()), 0.02 * gp::repulsive_magnitude(mid.min_eta_m, p.repulsive));
   // Near one wall its magnitude is at most the nearest point's, eq. (20) at min eta.
-  const gp::OnlineRepulsion near = src.query({2.3, 0.0, -1.5});
-  const gp::OnlineRepulsion one = nearest.query({2.3, 0.0, -1.5});
+  const geoflight::mapping::OnlineRepulsion near = src.query({2.3, 0.0, -1.5});
+  const geoflight::mapping::OnlineRepulsion one = nearest.query({2.3, 0.0, -1.5});
   EXPECT_NEAR(near.min_eta_m, one.min_eta_m, 1e-12);
   EXPECT_LE(near.raw.norm(), gp::repulsive_magnitude(near.min_eta_m, p.repulsive) + 1e-12);
   EXPECT_GT(near.raw.norm(), 0.8 * one.raw.norm());
@@ -116,20 +116,20 @@ TEST(OnlineApfSource, GroundVoxelsAreNeverObstacles) {
     for (double y = -3.0; y <= 3.0; y += 0.05) ground.emplace_back(x, y, -0.02);
   mark(map, ground);
   ASSERT_GT(map.occupied_voxels(), 1000u);
-  for (auto mode : {gp::OnlineRepulsionMode::kNormalisedSum, gp::OnlineRepulsionMode::kPointSum,
-                    gp::OnlineRepulsionMode::kNearest}) {
-    const gp::OnlineApfSource src(map, source_params(mode));
-    const gp::OnlineRepulsion r = src.query({0.3, 0.1, -0.6});
-    EXPECT_TRUE(r.raw.isZero()) << gp::to_string(mode);
-    EXPECT_EQ(r.voxels_used, 0u) << gp::to_string(mode);
-    EXPECT_TRUE(std::isinf(r.min_eta_m)) << gp::to_string(mode);
+  for (auto mode : {geoflight::mapping::OnlineRepulsionMode::kNormalisedSum, geoflight::mapping::OnlineRepulsionMode::kPointSum,
+                    geoflight::mapping::OnlineRepulsionMode::kNearest}) {
+    const geoflight::mapping::OnlineApfSource src(map, source_params(mode));
+    const geoflight::mapping::OnlineRepulsion r = src.query({0.3, 0.1, -0.6});
+    EXPECT_TRUE(r.raw.isZero()) << geoflight::mapping::to_string(mode);
+    EXPECT_EQ(r.voxels_used, 0u) << geoflight::mapping::to_string(mode);
+    EXPECT_TRUE(std::isinf(r.min_eta_m)) << geoflight::mapping::to_string(mode);
   }
   // A pole standing on that ground is still seen, in nearest mode past the ground voxels.
   std::vector<Eigen::Vector3d> pole;
   for (double z = -0.2; z >= -3.0; z -= 0.05) pole.emplace_back(1.55, 0.05, z);
   mark(map, pole);
-  const gp::OnlineApfSource src(map, source_params(gp::OnlineRepulsionMode::kNearest));
-  const gp::OnlineRepulsion r = src.query({0.3, 0.05, -0.3});
+  const geoflight::mapping::OnlineApfSource src(map, source_params(geoflight::mapping::OnlineRepulsionMode::kNearest));
+  const geoflight::mapping::OnlineRepulsion r = src.query({0.3, 0.05, -0.3});
   EXPECT_NEAR(r.min_eta_m, 1.5 - 0.3 - 0.25, 1e-9);
   EXPECT_LT(r.raw.x(), 0.0);
 }
@@ -141,10 +141,10 @@ TEST(OnlineApfSource, SurfacesBelowTheVehiclePushUpNotSideways) {
   for (double x = 0.02; x <= 4.0; x += 0.05)
     for (double y = -2.0; y <= 2.0; y += 0.05) roof.emplace_back(x, y, -2.95);
   mark(map, roof);
-  gp::OnlineApfParams with = source_params(gp::OnlineRepulsionMode::kNormalisedSum);
-  gp::OnlineApfParams without = with;
+  geoflight::mapping::OnlineApfParams with = source_params(geoflight::mapping::OnlineRepulsionMode::kNormalisedSum);
+  geoflight::mapping::OnlineApfParams without = with;
   without.below_end_m = INFINITY;
-  const gp::OnlineApfSource fade(map, with), raw(map, without);
+  const geoflight::mapping::OnlineApfSource fade(map, with), raw(map, without);
   // Passing over the roof's edge 0.8 m above it (cube tops at z = -3.0).
   const Eigen::Vector3d q(-0.3, 0.0, -3.8);
   const Eigen::Vector3d f_fade = fade.query(q).raw, f_raw = raw.query(q).raw;
@@ -156,16 +156,16 @@ TEST(OnlineApfSource, SurfacesBelowTheVehiclePushUpNotSideways) {
   // Level with a surface (a wall band spanning the vehicle's altitude) nothing changes.
   OccupancyMap wall(map_params(0.1));
   mark(wall, wall_points(-1.6, -1.4));
-  const gp::OnlineApfSource wf(wall, with), wr(wall, without);
+  const geoflight::mapping::OnlineApfSource wf(wall, with), wr(wall, without);
   EXPECT_LT((wf.query({2.0, 0.0, -1.5}).raw - wr.query({2.0, 0.0, -1.5}).raw).norm(), 1e-15);
 }
 
 TEST(OnlineApfSource, LowPassRateLimitAndCap) {
   OccupancyMap map(map_params(0.1));
   mark(map, wall_points(-1.6, -1.4));
-  gp::OnlineApfParams p = source_params(gp::OnlineRepulsionMode::kNormalisedSum);
+  geoflight::mapping::OnlineApfParams p = source_params(geoflight::mapping::OnlineRepulsionMode::kNormalisedSum);
   p.smoothing_time_constant_s = 0.1;
-  gp::OnlineApfSource src(map, p);
+  geoflight::mapping::OnlineApfSource src(map, p);
   const Eigen::Vector3d q1(1.0, 0.0, -1.5), q2(2.2, 0.0, -1.5);
   const Eigen::Vector3d r1 = src.query(q1).raw, r2 = src.query(q2).raw;
   ASSERT_GT((r2 - r1).norm(), 0.1);
@@ -179,7 +179,7 @@ TEST(OnlineApfSource, LowPassRateLimitAndCap) {
   p.smoothing_time_constant_s = 0.0;
   p.max_rate_per_s = 1.0;
   p.max_force = 0.5 * r2.norm();
-  gp::OnlineApfSource limited(map, p);
+  geoflight::mapping::OnlineApfSource limited(map, p);
   limited.update(q1, 0.01);
   const Eigen::Vector3d f1 = limited.update(q2, 0.01).filtered;
   EXPECT_NEAR((f1 - r1).norm(), 0.01, 1e-12);  // 1 (m/s)/s for 0.01 s
@@ -190,12 +190,12 @@ TEST(OnlineApfSource, LowPassRateLimitAndCap) {
 TEST(OnlineApfSource, SourceInterfaceEmitsTheFilteredForceAndTheTrueClearance) {
   OccupancyMap map(map_params(0.1));
   mark(map, wall_points(-1.6, -1.4));
-  gp::OnlineApfParams p = source_params(gp::OnlineRepulsionMode::kNormalisedSum);
+  geoflight::mapping::OnlineApfParams p = source_params(geoflight::mapping::OnlineRepulsionMode::kNormalisedSum);
   p.smoothing_time_constant_s = 0.2;
-  gp::OnlineApfSource src(map, p);
+  geoflight::mapping::OnlineApfSource src(map, p);
   const Eigen::Vector3d q1(1.0, 0.0, -1.5), q2(2.2, 0.0, -1.5);
   src.update(q1, 0.01);
-  const gp::OnlineRepulsion& r = src.update(q2, 0.01);
+  const geoflight::mapping::OnlineRepulsion& r = src.update(q2, 0.01);
   gp::ApfParams apf;
   apf.repulsive = p.repulsive;
   const gp::ApfForce F = gp::total_force(q2, Eigen::Vector3d(10, 0, -1.5), apf, src);
@@ -208,7 +208,7 @@ TEST(OnlineApfSource, SourceInterfaceEmitsTheFilteredForceAndTheTrueClearance) {
   EXPECT_LT((G.repulsive - src.query(q1).raw).norm(), 1e-12);
   // With nothing in range: no force, no clearance.
   OccupancyMap empty(map_params(0.1));
-  const gp::OnlineApfSource none(empty, p);
+  const geoflight::mapping::OnlineApfSource none(empty, p);
   const gp::ApfForce H = gp::total_force(q1, Eigen::Vector3d(10, 0, -1.5), apf, none);
   EXPECT_TRUE(H.repulsive.isZero());
   EXPECT_TRUE(std::isinf(H.min_eta_m));
@@ -217,9 +217,9 @@ TEST(OnlineApfSource, SourceInterfaceEmitsTheFilteredForceAndTheTrueClearance) {
 TEST(OnlineApfSource, QueriesReuseTheirBuffer) {
   OccupancyMap map(map_params(0.1));
   mark(map, wall_points(-3.0, -0.4));
-  gp::OnlineApfParams p = source_params(gp::OnlineRepulsionMode::kNormalisedSum);
+  geoflight::mapping::OnlineApfParams p = source_params(geoflight::mapping::OnlineRepulsionMode::kNormalisedSum);
   p.reserve_voxels = 64;  // small, so the first queries grow it
-  gp::OnlineApfSource src(map, p);
+  geoflight::mapping::OnlineApfSource src(map, p);
   src.update({2.0, 0.0, -1.5}, 0.01);
   const std::size_t warm = src.buffer_capacity();
   EXPECT_GE(warm, src.last().voxels_in_range);
@@ -230,38 +230,38 @@ TEST(OnlineApfSource, QueriesReuseTheirBuffer) {
 TEST(OnlineApfSource, TheRangeWalkIsRedoneOnlyForANewScanOrAMove) {
   OccupancyMap map(map_params(0.1));
   mark(map, wall_points(-3.0, -0.4));
-  gp::OnlineApfParams p = source_params(gp::OnlineRepulsionMode::kNormalisedSum);
-  gp::OnlineApfSource src(map, p);
-  gp::OnlineApfParams always = p;
+  geoflight::mapping::OnlineApfParams p = source_params(geoflight::mapping::OnlineRepulsionMode::kNormalisedSum);
+  geoflight::mapping::OnlineApfSource src(map, p);
+  geoflight::mapping::OnlineApfParams always = p;
   always.walk_margin_m = 0.0;
-  const gp::OnlineApfSource fresh(map, always);
+  const geoflight::mapping::OnlineApfSource fresh(map, always);
   const Eigen::Vector3d q(2.0, 0.0, -1.5);
   src.query(q);
   EXPECT_EQ(src.map_walks(), 1u);
   const Eigen::Vector3d q2 = q + Eigen::Vector3d(0.1, 0.05, 0.0);  // within the 0.2 m margin
-  const gp::OnlineRepulsion reused = src.query(q2);
+  const geoflight::mapping::OnlineRepulsion reused = src.query(q2);
   EXPECT_EQ(src.map_walks(), 1u);
-  const gp::OnlineRepulsion walked = fresh.query(q2);
+  const geoflight::mapping::OnlineRepulsion walked = fresh.query(q2);
   EXPECT_LT((reused.raw - walked.raw).norm(), 1e-14);  // the same voxels within eta_0
   EXPECT_EQ(reused.voxels_in_range, walked.voxels_in_range);
   src.query(q + Eigen::Vector3d(0.0, 0.3, 0.0));  // moved past the margin
   EXPECT_EQ(src.map_walks(), 2u);
   mark(map, {Eigen::Vector3d(2.65, 0.05, -1.45)});  // a new scan: the voxel [2.6, 2.7] x [0, 0.1] x [-1.5, -1.4]
-  const gp::OnlineRepulsion after = src.query(q + Eigen::Vector3d(0.0, 0.3, 0.0));
+  const geoflight::mapping::OnlineRepulsion after = src.query(q + Eigen::Vector3d(0.0, 0.3, 0.0));
   EXPECT_EQ(src.map_walks(), 3u);
   EXPECT_NEAR(after.min_eta_m, std::sqrt(0.6 * 0.6 + 0.2 * 0.2) - 0.25, 1e-6);  // from (2, 0.3, -1.5)
 }
 
 TEST(OnlineApfSource, ParamsAreValidated) {
   OccupancyMap map(map_params(0.1));
-  gp::OnlineApfParams p;
+  geoflight::mapping::OnlineApfParams p;
   p.below_end_m = p.below_start_m;
-  EXPECT_THROW(gp::OnlineApfSource(map, p), std::invalid_argument);
+  EXPECT_THROW(geoflight::mapping::OnlineApfSource(map, p), std::invalid_argument);
   p = {};
   p.smoothing_time_constant_s = -1.0;
-  EXPECT_THROW(gp::OnlineApfSource(map, p), std::invalid_argument);
+  EXPECT_THROW(geoflight::mapping::OnlineApfSource(map, p), std::invalid_argument);
   p = {};
   p.repulsive.gamma = 4;
-  EXPECT_THROW(gp::OnlineApfSource(map, p), std::invalid_argument);
-  EXPECT_NO_THROW(gp::OnlineApfSource(map, gp::OnlineApfParams{}));
+  EXPECT_THROW(geoflight::mapping::OnlineApfSource(map, p), std::invalid_argument);
+  EXPECT_NO_THROW(geoflight::mapping::OnlineApfSource(map, geoflight::mapping::OnlineApfParams{}));
 }

@@ -14,7 +14,7 @@
 #include "geoflight/model/quadrotor.hpp"
 #include "geoflight/planning/apf_planner.hpp"
 #include "geoflight/planning/local_minimum.hpp"
-#include "geoflight/planning/online_apf.hpp"
+#include "geoflight/mapping/online_apf.hpp"
 #include "geoflight/sensors/lidar.hpp"
 #include "geoflight/sim/disturbance.hpp"
 #include "geoflight/sim/quadrotor_sim.hpp"
@@ -40,7 +40,7 @@ enum class MissionKind {
 struct OnlineSettings {
   sensors::LidarParams lidar = sensors::LidarParams::paper_planar();  ///< Table VII
   mapping::OccupancyMapParams map;
-  planning::OnlineApfParams apf;
+  mapping::OnlineApfParams apf;
   bool escape = true;  ///< local-minimum escape (vortex field), beyond the paper
   planning::LocalMinimumParams escape_params;
 };

@@ -1,4 +1,4 @@
-#include "geoflight/planning/online_apf.hpp"
+#include "geoflight/mapping/online_apf.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "geoflight/planning/local_minimum.hpp"
 
-namespace geoflight::planning {
+namespace geoflight::mapping {
 
 const char* to_string(OnlineRepulsionMode m) noexcept {
   switch (m) {
@@ -206,7 +206,7 @@ void OnlineApfSource::emit(const OnlineRepulsion& r, const Eigen::Vector3d& f, R
     o.params.k_r = 0.0;
     acc.add(o);
   }
-  add_force(acc, f);
+  planning::add_force(acc, f);
 }
 
 void OnlineApfSource::operator()(const Eigen::Vector3d& q, RepulsionAccumulator& acc) const noexcept {
@@ -218,4 +218,4 @@ void OnlineApfSource::operator()(const Eigen::Vector3d& q, RepulsionAccumulator&
   emit(r, r.raw, acc);
 }
 
-}  // namespace geoflight::planning
+}  // namespace geoflight::mapping

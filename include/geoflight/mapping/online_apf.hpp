@@ -75,7 +75,13 @@
 #include "geoflight/mapping/occupancy_map.hpp"
 #include "geoflight/planning/apf.hpp"
 
-namespace geoflight::planning {
+namespace geoflight::mapping {
+
+// The planner's vocabulary: this source feeds planning::total_force like any other.
+using planning::kDefaultEtaMin_m;
+using planning::ObstacleInfluence;
+using planning::RepulsionAccumulator;
+using planning::RepulsiveParams;
 
 enum class OnlineRepulsionMode { kPointSum, kAreaWeighted, kNormalisedSum, kNearest };
 
@@ -152,4 +158,4 @@ class OnlineApfSource {
   bool has_filter_state_ = false;
 };
 
-}  // namespace geoflight::planning
+}  // namespace geoflight::mapping
