@@ -23,7 +23,12 @@
 #include <fstream>
 #include <iterator>
 #include <random>
+// GCC 12 with the sanitizers reports -Wmaybe-uninitialized inside libstdc++'s <regex>
+// (std::function in its NFA): a known false positive in the library, not in this file.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <regex>
+#pragma GCC diagnostic pop
 #include <sstream>
 #include <string>
 #include <vector>
