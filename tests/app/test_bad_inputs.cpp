@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir.hpp"
 #include "geoflight/scenario/scenario.hpp"
 #include "geoflight/world/mesh_io.hpp"
 
@@ -239,27 +240,12 @@ std::vector<fs::path> scenario_files() {
 
 fs::path fuzz_corpus_dir() { return fs::path(GEOFLIGHT_DATA_DIR).parent_path() / "tests" / "fuzz" / "corpus"; }
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "geoflight_bad_inputs_XXXXXX").string();
-    if (mkdtemp(tmpl.data())) path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    if (!path_.empty()) fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 }  // namespace
 
 TEST(BadInputs, MutatedScenariosAreRejectedOrFlownNeverCrash) {
   const auto t0 = std::chrono::steady_clock::now();
-  TempDir tmp;
+  TempDir tmp("geoflight_bad_inputs");
   ASSERT_FALSE(tmp.path().empty());
   const fs::path out_dir = tmp.path() / "out";
   const fs::path err_file = tmp.path() / "stderr.txt";
@@ -315,7 +301,7 @@ TEST(BadInputs, FuzzCorpusReplaysThroughTheLoaders) {
   EXPECT_GT(n, 0);
   // Mesh inputs: the first byte picks .obj (even) or .stl (odd), as in fuzz_mesh.cpp.
   if (!fs::is_directory(corpus / "mesh")) return;
-  TempDir tmp;
+  TempDir tmp("geoflight_bad_inputs");
   ASSERT_FALSE(tmp.path().empty());
   for (const auto& e : fs::recursive_directory_iterator(corpus / "mesh")) {
     if (!e.is_regular_file()) continue;

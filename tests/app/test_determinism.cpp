@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -69,21 +71,6 @@ int fly(const fs::path& scenario, const fs::path& out) {
   return status;
 }
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "geoflight_determinism_XXXXXX").string();
-    if (mkdtemp(tmpl.data())) path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    if (!path_.empty()) fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 /// Flies `scenario` into two directories and compares the logs.
 void expect_identical_logs(const fs::path& scenario, const fs::path& tmp) {
@@ -107,13 +94,13 @@ void expect_identical_logs(const fs::path& scenario, const fs::path& tmp) {
 }  // namespace
 
 TEST(Determinism, FreeFlightLogIsByteIdentical) {
-  TempDir tmp;
+  TempDir tmp("geoflight_determinism");
   ASSERT_FALSE(tmp.path().empty());
   expect_identical_logs(fs::path(GEOFLIGHT_DATA_DIR) / "free_flight.yaml", tmp.path());
 }
 
 TEST(Determinism, ObstacleScenariosLogsAreByteIdentical) {
-  TempDir tmp;
+  TempDir tmp("geoflight_determinism");
   ASSERT_FALSE(tmp.path().empty());
   const fs::path own = tmp.path() / "determinism_obstacles.yaml";
   {

@@ -2,29 +2,12 @@
 // Target: <= 100 ns for r = 4. Also counts heap allocations inside the step (must be 0).
 #include <benchmark/benchmark.h>
 
-#include <atomic>
 #include <cstdlib>
-#include <new>
 
+#include "allocation_counter.hpp"
 #include "geoflight/estimation/wrench_estimator.hpp"
 #include "geoflight/math/so3.hpp"
 
-// This program's own allocation counter: the step must not touch the heap.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-// Replacing the global allocation functions counts every heap allocation of this program.
-// GCC cannot see that the replaced new and delete pair up (malloc/free), hence the pragma.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace ge = geoflight::estimation;
 

@@ -2,16 +2,14 @@
 // evaluate() must not allocate; construction may (it is timed separately).
 #include <benchmark/benchmark.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <new>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "geoflight/trajectory/min_jerk.hpp"
 
 namespace {
-std::atomic<long> g_allocations{0};
 
 struct Waypoints {
   std::vector<double> t, yaw;
@@ -30,18 +28,6 @@ Waypoints apf_like(int n) {
 }
 }  // namespace
 
-// Replacing the global allocation functions counts every heap allocation of this program.
-// GCC cannot see that the replaced new and delete pair up (malloc/free), hence the pragma.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 static void BM_MinJerkEvaluate(benchmark::State& state) {
   const Waypoints w = apf_like(static_cast<int>(state.range(0)));
