@@ -9,12 +9,16 @@
 // The paper's eq. (8) writes the first column as S(y_b,d) y_b,d, which is zero; the intended
 // column is S(y_b,d) z_b,d. When x_c is (nearly) parallel to z_b,d the heading is undefined:
 // the caller's fallback heading is used instead, with its derivatives taken as zero.
+//
+// The rates come from constraints, not from differentiating the cross products. With
+// R_d = [b1 b2 b3], n = |F_d| and y_c = [-sin psi, cos psi, 0] (so x_c' = psi' y_c):
+//   b3' = w_y b1 - w_x b2 and b3' = (I - b3 b3^T) F_d' / n   ->  w_x = -b2.F_d' / n,  w_y = b1.F_d' / n
+//   b2 . x_c = 0, b1 . x_c = |z_b,d x x_c| = S                ->  w_z S = w_x (b3.x_c) + psi' b2.y_c
+// and their time derivatives, using b1' = w_z b2 - w_y b3, b2' = w_x b3 - w_z b1 and
+// b.b3'' = (b.F_d'' - 2 n' b.b3') / n for b orthogonal to b3, with n' = b3.F_d'.
 
 #include <Eigen/Core>
 #include <cmath>
-
-#include "geoflight/math/so3.hpp"
-#include "geoflight/math/unit_vector.hpp"
 
 namespace geoflight::control {
 
@@ -25,43 +29,72 @@ struct DesiredAttitude {
   bool heading_singular = false;
 };
 
+/// The heading angle psi with its rates, and its cosine and sine (a caller whose psi rarely
+/// changes can keep them rather than call the trigonometric functions each cycle).
+struct Heading {
+  double cos_psi = 1.0, sin_psi = 0.0;
+  double rate_radps = 0.0, acc_radps2 = 0.0;
+};
+
 inline DesiredAttitude desired_attitude(const Eigen::Vector3d& F, const Eigen::Vector3d& dF,
-                                        const Eigen::Vector3d& ddF, double psi, double dpsi, double ddpsi,
+                                        const Eigen::Vector3d& ddF, const Heading& heading,
                                         const Eigen::Vector3d& fallback_heading) noexcept {
   constexpr double kSingular = 1e-6;  // |z_b,d x x_c| below this: heading undefined
   DesiredAttitude out;
-  const math::UnitVectorDerivatives b3 = math::normalize_with_derivatives(F, dF, ddF);
-  const double c = std::cos(psi), s = std::sin(psi);
-  Eigen::Vector3d xc(c, s, 0.0);
-  Eigen::Vector3d dxc = dpsi * Eigen::Vector3d(-s, c, 0.0);
-  Eigen::Vector3d ddxc = ddpsi * Eigen::Vector3d(-s, c, 0.0) - dpsi * dpsi * xc;
-  Eigen::Vector3d C = b3.u.cross(xc);
-  if (C.squaredNorm() < kSingular * kSingular) {
+  Eigen::Vector3d xc(heading.cos_psi, heading.sin_psi, 0.0);
+  Eigen::Vector3d yc(-heading.sin_psi, heading.cos_psi, 0.0);
+  double dpsi = heading.rate_radps, ddpsi = heading.acc_radps2;
+  // y_b,d is the direction of F_d x x_c: normalising that (rather than z_b,d x x_c) lets the
+  // two square roots and divisions run side by side instead of one after the other.
+  Eigen::Vector3d C = F.cross(xc);
+  double C2 = C.squaredNorm();
+  const double F2 = F.squaredNorm();
+  if (C2 < kSingular * kSingular * F2) {
     out.heading_singular = true;
     xc = fallback_heading;
     // A fallback parallel to z_b,d too: any axis orthogonal to it will do.
-    if (b3.u.cross(xc).squaredNorm() < kSingular * kSingular) xc = b3.u.unitOrthogonal();
-    dxc.setZero();
-    ddxc.setZero();
-    C = b3.u.cross(xc);
+    if (F.cross(xc).squaredNorm() < kSingular * kSingular * F2) xc = F.unitOrthogonal();
+    dpsi = ddpsi = 0.0;
+    yc.setZero();
+    C = F.cross(xc);
+    C2 = C.squaredNorm();
   }
-  const Eigen::Vector3d dC = b3.du.cross(xc) + b3.u.cross(dxc);
-  const Eigen::Vector3d ddC = b3.ddu.cross(xc) + 2.0 * b3.du.cross(dxc) + b3.u.cross(ddxc);
-  const math::UnitVectorDerivatives b2 = math::normalize_with_derivatives(C, dC, ddC);
-  const Eigen::Vector3d b1 = b2.u.cross(b3.u);
+  const double n = std::sqrt(F2);
+  const double inv_n = 1.0 / n;
+  const double inv_n_C = 1.0 / std::sqrt(C2);
+  const Eigen::Vector3d b3 = F * inv_n;
+  const Eigen::Vector3d b2 = C * inv_n_C;
+  const Eigen::Vector3d b1 = b2.cross(b3);
   out.R_d.col(0) = b1;
-  out.R_d.col(1) = b2.u;
-  out.R_d.col(2) = b3.u;
-  // omega_d = vee(R_d^T R_d'): R_d^T R_d' is skew, so each component is one dot product
-  // (b1 . b2' = -b2 . b1' since b1 . b2 = 0).
-  out.omega_d = Eigen::Vector3d(b3.u.dot(b2.du), b1.dot(b3.du), -b1.dot(b2.du));
-  // R_d' = R_d S(omega_d) gives b1' without differentiating the cross product.
-  const Eigen::Vector3d db1 = out.omega_d.z() * b2.u - out.omega_d.y() * b3.u;
-  // omega_dot_d = vee(R_d^T R_d''), its skew part; the second derivatives of b_i . b_j = 0
-  // turn each component into one second-derivative dot product plus one first-derivative one.
-  out.omega_dot_d = Eigen::Vector3d(b3.u.dot(b2.ddu) + b2.du.dot(b3.du), b1.dot(b3.ddu) + db1.dot(b3.du),
-                                    -b1.dot(b2.ddu) - db1.dot(b2.du));
+  out.R_d.col(1) = b2;
+  out.R_d.col(2) = b3;
+
+  const double S = b1.dot(xc);
+  const double inv_S = n * inv_n_C;  // S = |F_d x x_c| / |F_d|
+  const double b3_xc = b3.dot(xc), b1_yc = b1.dot(yc), b2_yc = b2.dot(yc), b3_yc = b3.dot(yc);
+  const double dn = b3.dot(dF);
+  const double wx = -b2.dot(dF) * inv_n;
+  const double wy = b1.dot(dF) * inv_n;
+  const double wz = (wx * b3_xc + dpsi * b2_yc) * inv_S;
+  out.omega_d = Eigen::Vector3d(wx, wy, wz);
+
+  // w_x' = -b2'.b3' - b2.b3'' with b2'.b3' = -w_z w_y; likewise w_y' = b1'.b3' + b1.b3''.
+  const double dwx = wy * wz - (b2.dot(ddF) + 2.0 * dn * wx) * inv_n;
+  const double dwy = -wx * wz + (b1.dot(ddF) - 2.0 * dn * wy) * inv_n;
+  // (w_z S)' = w_x' b3.x_c + w_x (b3'.x_c + psi' b3.y_c) + psi' b2'.y_c + psi'' b2.y_c, with
+  // b3'.x_c = w_y S, and S' = b1'.x_c + psi' b1.y_c = -w_y b3.x_c + psi' b1.y_c.
+  const double dS = -wy * b3_xc + dpsi * b1_yc;
+  const double dN = dwx * b3_xc + wx * (wy * S + dpsi * b3_yc) + dpsi * (wx * b3_yc - wz * b1_yc) + ddpsi * b2_yc;
+  const double dwz = (dN - wz * dS) * inv_S;
+  out.omega_dot_d = Eigen::Vector3d(dwx, dwy, dwz);
   return out;
+}
+
+/// The same with psi itself.
+inline DesiredAttitude desired_attitude(const Eigen::Vector3d& F, const Eigen::Vector3d& dF,
+                                        const Eigen::Vector3d& ddF, double psi, double dpsi, double ddpsi,
+                                        const Eigen::Vector3d& fallback_heading) noexcept {
+  return desired_attitude(F, dF, ddF, Heading{std::cos(psi), std::sin(psi), dpsi, ddpsi}, fallback_heading);
 }
 
 }  // namespace geoflight::control

@@ -204,8 +204,14 @@ class GeometricController {
     last_.F_d = F;
 
     // R_d (eq. 8) with its feed-forward rates; the previous R_d's heading is the fallback.
-    const DesiredAttitude att =
-        desired_attitude(F, dF, ddF, ref.yaw, ref.yaw_rate, ref.yaw_acc, last_.R_d.col(0));
+    if (ref.yaw != psi_) {  // the heading reference rarely moves: skip cos and sin when it holds
+      psi_ = ref.yaw;
+      heading_.cos_psi = std::cos(psi_);
+      heading_.sin_psi = std::sin(psi_);
+    }
+    heading_.rate_radps = ref.yaw_rate;
+    heading_.acc_radps2 = ref.yaw_acc;
+    const DesiredAttitude att = desired_attitude(F, dF, ddF, heading_, last_.R_d.col(0));
     if (att.heading_singular) outer_status_ |= kStatusHeadingSingular;
     if (!(att.R_d.allFinite() && att.omega_d.allFinite() && att.omega_dot_d.allFinite())) {
       outer_status_ |= kStatusNonfiniteReference;
@@ -285,13 +291,16 @@ class GeometricController {
     // One sum carries any NaN or Inf (or an overflow, equally unusable) of the 18 numbers.
     const double sum = x.p.sum() + x.v.sum() + x.R.sum() + x.omega.sum();
     if (!std::isfinite(sum)) return false;
-    const Eigen::Matrix3d E = x.R.transpose() * x.R - Eigen::Matrix3d::Identity();
-    return E.squaredNorm() < 1e-6 && x.R.determinant() > 0.0;
+    // ||R^T R - I||_F^2 from the six distinct column products, and det R = c2 . (c0 x c1).
+    const auto c0 = x.R.col(0), c1 = x.R.col(1), c2 = x.R.col(2);
+    const double d0 = c0.squaredNorm() - 1.0, d1 = c1.squaredNorm() - 1.0, d2 = c2.squaredNorm() - 1.0;
+    const double o01 = c0.dot(c1), o02 = c0.dot(c2), o12 = c1.dot(c2);
+    const double e2 = d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * (o01 * o01 + o02 * o02 + o12 * o12);
+    return e2 < 1e-6 && c2.dot(c0.cross(c1)) > 0.0;
   }
 
   static bool reference_finite(const trajectory::FlatReference& r) noexcept {
-    return r.p.allFinite() && r.v.allFinite() && r.a.allFinite() && r.j.allFinite() && r.s.allFinite() &&
-           std::isfinite(r.yaw) && std::isfinite(r.yaw_rate) && std::isfinite(r.yaw_acc);
+    return std::isfinite(r.p.sum() + r.v.sum() + r.a.sum() + r.j.sum() + r.s.sum() + r.yaw + r.yaw_rate + r.yaw_acc);
   }
 
   /// The reference to use this cycle: the given one when finite, else the last finite one
@@ -324,6 +333,8 @@ class GeometricController {
   ControllerOutput last_;
   trajectory::FlatReference last_ref_{};
   bool have_ref_ = false;
+  double psi_ = 0.0;  ///< the heading whose cosine and sine heading_ holds
+  Heading heading_{};
   std::uint32_t outer_status_ = kStatusOk;
 };
 
