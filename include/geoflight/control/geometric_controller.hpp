@@ -15,6 +15,7 @@
 
 #include "geoflight/control/controller_status.hpp"
 #include "geoflight/control/desired_attitude.hpp"
+#include "geoflight/math/finite.hpp"
 #include "geoflight/math/so3.hpp"
 #include "geoflight/model/quadrotor.hpp"
 #include "geoflight/model/wrench.hpp"
@@ -83,6 +84,7 @@ class GeometricController {
     nominal.validate();
     params_.validate();
     m_ = nominal.mass_kg;
+    inv_m_ = 1.0 / m_;
     g_ = nominal.gravity_mps2;
     I_ = nominal.inertia_kgm2;
     double t_max = 0.0, t_min = 0.0;
@@ -115,7 +117,10 @@ class GeometricController {
   }
   /// Mass adaptation: the mass used by eqs. (11)-(12) from now on.
   void set_mass(double mass_kg) noexcept {
-    if (std::isfinite(mass_kg) && mass_kg > 0.0) m_ = mass_kg;
+    if (std::isfinite(mass_kg) && mass_kg > 0.0) {
+      m_ = mass_kg;
+      inv_m_ = 1.0 / mass_kg;
+    }
   }
   double mass_kg() const noexcept { return m_; }
 
@@ -135,7 +140,6 @@ class GeometricController {
       return;  // keep the last F_d and R_d
     }
     const trajectory::FlatReference& ref = checked_reference(x, ref_in);
-    const Eigen::Vector3d e3 = Eigen::Vector3d::UnitZ();
 
     Eigen::Vector3d e_p = x.p - ref.p;
     Eigen::Vector3d e_v = x.v - ref.v;
@@ -158,15 +162,17 @@ class GeometricController {
       outer_status_ |= kStatusVelocityErrorSaturated;
     }
     // F_d = -A (eq. 11-12), with the estimated external force compensated.
-    Eigen::Vector3d F = k.K_v.cwiseProduct(r + e_v) + m_ * g_ * e3 - m_ * ref.a + f_e_hat_;
+    // The forces that do not depend on the errors: m g e3 - m a_d + f_e_hat.
+    const Eigen::Vector3d G = Eigen::Vector3d(f_e_hat_.x(), f_e_hat_.y(), f_e_hat_.z() + m_ * g_) - m_ * ref.a;
+    Eigen::Vector3d F = k.K_v.cwiseProduct(r + e_v) + G;
     // Its derivatives for omega_d: the acceleration error comes from the model with the last
     // thrust command; the second derivative keeps the reference snap and the K_p term.
-    if (!F.allFinite()) {  // overflow from an absurd (if finite) state or reference
+    if (!math::all_finite(F)) {  // overflow from an absurd (if finite) state or reference
       outer_status_ |= kStatusNonfiniteReference;
       return;
     }
-    const Eigen::Vector3d a_model = g_ * e3 - (last_.wrench.u_T_N / m_) * x.R.col(2) + f_e_hat_ / m_;
-    const Eigen::Vector3d dde_p = a_model - ref.a;
+    // e_p'' = v' - a_d with m v' = m g e3 - u_T R e3 + f_e_hat.
+    const Eigen::Vector3d dde_p = (G - last_.wrench.u_T_N * x.R.col(2)) * inv_m_;
     Eigen::Vector3d dF = k.K_v.cwiseProduct(dr + dde_p) - m_ * ref.j;
     Eigen::Vector3d ddF = (outer_status_ & kStatusPositionErrorSaturated ? Eigen::Vector3d::Zero()
                                                                           : Eigen::Vector3d(k.K_p.cwiseProduct(dde_p))) -
@@ -213,7 +219,7 @@ class GeometricController {
     heading_.acc_radps2 = ref.yaw_acc;
     const DesiredAttitude att = desired_attitude(F, dF, ddF, heading_, last_.R_d.col(0));
     if (att.heading_singular) outer_status_ |= kStatusHeadingSingular;
-    if (!(att.R_d.allFinite() && att.omega_d.allFinite() && att.omega_dot_d.allFinite())) {
+    if (!math::all_finite(att.R_d, att.omega_d, att.omega_dot_d)) {
       outer_status_ |= kStatusNonfiniteReference;
       return;
     }
@@ -244,7 +250,7 @@ class GeometricController {
       u_T = std::clamp(std::isfinite(u_T) ? u_T : params_.thrust_min_N, params_.thrust_min_N, params_.thrust_max_N);
       status |= kStatusThrustClamped;
     }
-    if (!tau.allFinite()) {
+    if (!math::all_finite(tau)) {
       tau.setZero();
       status |= kStatusNonfiniteState;
     }
@@ -288,19 +294,17 @@ class GeometricController {
  private:
   /// Finite, and R a rotation: anything else is a corrupted state, not a flight condition.
   static bool state_finite(const sim::RigidBodyState& x) noexcept {
-    // One sum carries any NaN or Inf (or an overflow, equally unusable) of the 18 numbers.
-    const double sum = x.p.sum() + x.v.sum() + x.R.sum() + x.omega.sum();
-    if (!std::isfinite(sum)) return false;
+    if (!math::all_finite3(x.p, x.v, x.R.col(0), x.R.col(1), x.R.col(2), x.omega)) return false;
     // ||R^T R - I||_F^2 from the six distinct column products, and det R = c2 . (c0 x c1).
     const auto c0 = x.R.col(0), c1 = x.R.col(1), c2 = x.R.col(2);
     const double d0 = c0.squaredNorm() - 1.0, d1 = c1.squaredNorm() - 1.0, d2 = c2.squaredNorm() - 1.0;
     const double o01 = c0.dot(c1), o02 = c0.dot(c2), o12 = c1.dot(c2);
-    const double e2 = d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * (o01 * o01 + o02 * o02 + o12 * o12);
+    const double e2 = (d0 * d0 + d1 * d1) + (d2 * d2 + 2.0 * ((o01 * o01 + o02 * o02) + o12 * o12));
     return e2 < 1e-6 && c2.dot(c0.cross(c1)) > 0.0;
   }
 
   static bool reference_finite(const trajectory::FlatReference& r) noexcept {
-    return std::isfinite(r.p.sum() + r.v.sum() + r.a.sum() + r.j.sum() + r.s.sum() + r.yaw + r.yaw_rate + r.yaw_acc);
+    return math::all_finite3(r.p, r.v, r.a, r.j, r.s, Eigen::Vector3d(r.yaw, r.yaw_rate, r.yaw_acc));
   }
 
   /// The reference to use this cycle: the given one when finite, else the last finite one
@@ -323,7 +327,7 @@ class GeometricController {
   }
 
   ControllerParams params_;
-  double m_ = 1.0, g_ = 9.81;
+  double m_ = 1.0, inv_m_ = 1.0, g_ = 9.81;
   Eigen::Matrix3d I_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d f_e_hat_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d tau_e_hat_ = Eigen::Vector3d::Zero();

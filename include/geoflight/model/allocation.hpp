@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "geoflight/math/finite.hpp"
 #include "geoflight/model/quadrotor.hpp"
 #include "geoflight/model/wrench.hpp"
 
@@ -40,6 +41,8 @@ class Allocator {
       w2_min_(i) = p.rotors[i].speed_min_radps * p.rotors[i].speed_min_radps;
       w2_max_(i) = p.rotors[i].speed_max_radps * p.rotors[i].speed_max_radps;
     }
+    w2_sat_lo_ = w2_min_ * (1.0 + 1e-12);  // "at the limit", allowing for round-off
+    w2_sat_hi_ = w2_max_ * (1.0 - 1e-12);
     per_newton_ = A_inv_.col(3);
     if (!(per_newton_.array() > 0.0).all())
       throw std::invalid_argument("vehicle: every rotor must carry a share of a pure thrust demand");
@@ -58,18 +61,20 @@ class Allocator {
   AllocationResult allocate(const Wrench& demand) const noexcept {
     AllocationResult out;
     Wrench d = demand;
-    if (!std::isfinite(d.u_T_N)) {
-      d.u_T_N = 0.0;
-      out.demand_nonfinite = true;
-    }
-    for (int k = 0; k < 3; ++k) {
-      if (!std::isfinite(d.tau_Nm(k))) {
-        d.tau_Nm(k) = 0.0;
-        out.demand_nonfinite = true;
-      }
+    if (!math::all_finite(d.u_T_N, d.tau_Nm)) {  // rare: find which (if any: the sum may overflow)
+      auto replace = [&out](double& v) {
+        if (!std::isfinite(v)) {
+          v = 0.0;
+          out.demand_nonfinite = true;
+        }
+      };
+      replace(d.u_T_N);
+      for (int k = 0; k < 3; ++k) replace(d.tau_Nm(k));
     }
     RotorVector w2 = A_inv_ * Eigen::Vector4d(d.tau_Nm.x(), d.tau_Nm.y(), d.tau_Nm.z(), d.u_T_N);
-    if ((w2.array() >= w2_min_.array()).all() && (w2.array() <= w2_max_.array()).all()) {
+    bool feasible = true;
+    for (int i = 0; i < kRotors; ++i) feasible &= (w2(i) >= w2_min_(i)) & (w2(i) <= w2_max_(i));
+    if (feasible) {
       // Feasible: exact, nothing lost (the common case; no forward map needed).
       out.speed_radps = w2.cwiseSqrt();
       out.achieved = d;
@@ -115,9 +120,10 @@ class Allocator {
 
  private:
   void mark_saturated(const RotorVector& w2, AllocationResult& out) const noexcept {
+    unsigned bits = 0;
     for (int i = 0; i < kRotors; ++i)
-      if (w2(i) <= w2_min_(i) * (1.0 + 1e-12) || w2(i) >= w2_max_(i) * (1.0 - 1e-12))
-        out.saturated_rotors |= static_cast<std::uint8_t>(1u << i);
+      bits |= static_cast<unsigned>((w2(i) <= w2_sat_lo_(i)) | (w2(i) >= w2_sat_hi_(i))) << i;
+    out.saturated_rotors = static_cast<std::uint8_t>(bits);
   }
 
   /// Largest s in [0, 1] such that some thrust u puts w2_min <= u c + s d <= w2_max (c =
@@ -156,6 +162,7 @@ class Allocator {
 
   Eigen::Matrix4d A_, A_inv_;
   RotorVector w2_min_, w2_max_, per_newton_;
+  RotorVector w2_sat_lo_, w2_sat_hi_;
   double thrust_min_N_ = 0.0, thrust_max_N_ = 0.0;
 };
 

@@ -47,6 +47,8 @@ class QuadrotorSim {
     plant_.validate();
     params_.validate();
     A_ = model::allocation_matrix(plant_);
+    A_eff_ = A_;
+    inv_m_ = 1.0 / plant_.mass_kg;
     I_ = plant_.inertia_kgm2;
     I_inv_ = I_.inverse();
     for (int i = 0; i < model::kRotors; ++i) {
@@ -106,7 +108,7 @@ class QuadrotorSim {
 
   /// Total thrust (N) and body torque (N m) that rotor speeds w produce: eq. (4).
   Eigen::Vector4d rotor_wrench(const model::RotorVector& w) const noexcept {
-    return A_ * effectiveness_.cwiseProduct(w.cwiseAbs2());
+    return A_eff_ * w.cwiseAbs2();
   }
 
   /// Fault injection: rotor i gives effectiveness(i) of its nominal thrust and drag (1 healthy,
@@ -114,6 +116,7 @@ class QuadrotorSim {
   void set_rotor_effectiveness(const model::RotorVector& effectiveness) noexcept {
     for (int i = 0; i < model::kRotors; ++i)
       if (std::isfinite(effectiveness(i))) effectiveness_(i) = std::clamp(effectiveness(i), 0.0, 1.0);
+    A_eff_ = A_ * effectiveness_.asDiagonal();
   }
   const model::RotorVector& rotor_effectiveness() const noexcept { return effectiveness_; }
 
@@ -139,18 +142,20 @@ class QuadrotorSim {
   Derivative derivative(double t, const RigidBodyState& x, const Disturbance& disturbance) const noexcept {
     const ExternalWrench ext = disturbance(t, x);
     // [tau; u_T], eq. (4), with each rotor's thrust and drag scaled by its effectiveness.
-    const Eigen::Vector4d w = A_ * effectiveness_.cwiseProduct(x.rotor_speed_radps.cwiseAbs2());
+    const Eigen::Vector4d w = A_eff_ * x.rotor_speed_radps.cwiseAbs2();
     const double u_T = w(3);
-    const double m = plant_.mass_kg;
     Derivative d;
     d.p = x.v;
-    d.v = plant_.gravity_mps2 * Eigen::Vector3d::UnitZ() - (u_T / m) * x.R.col(2) + ext.f_e_N / m;
-    d.R = x.R * math::hat(x.omega);
-    d.omega = I_inv_ * (-x.omega.cross(I_ * x.omega) + w.head<3>() + ext.tau_e_Nm);
-    for (int i = 0; i < model::kRotors; ++i) {
-      const double e = cmd_(i) - x.rotor_speed_radps(i);
-      d.rotor(i) = (e > 0.0 ? rate_up_(i) : rate_down_(i)) * e;
-    }
+    const Eigen::Vector3d f(ext.f_e_N.x(), ext.f_e_N.y(), ext.f_e_N.z() + plant_.mass_kg * plant_.gravity_mps2);
+    d.v = (f - u_T * x.R.col(2)) * inv_m_;
+    // R S(omega), column by column: S(omega) e_i = omega x e_i.
+    const Eigen::Vector3d& om = x.omega;
+    d.R.col(0) = om.z() * x.R.col(1) - om.y() * x.R.col(2);
+    d.R.col(1) = om.x() * x.R.col(2) - om.z() * x.R.col(0);
+    d.R.col(2) = om.y() * x.R.col(0) - om.x() * x.R.col(1);
+    d.omega = I_inv_ * (w.head<3>() + ext.tau_e_Nm - om.cross(I_ * om));
+    const model::RotorVector e = cmd_ - x.rotor_speed_radps;
+    d.rotor = (e.array() > 0.0).select(rate_up_, rate_down_).cwiseProduct(e);
     return d;
   }
 
@@ -169,6 +174,8 @@ class QuadrotorSim {
   model::QuadrotorParams plant_;
   SimParams params_;
   Eigen::Matrix4d A_;
+  Eigen::Matrix4d A_eff_;  ///< A_ with each rotor's column scaled by its effectiveness
+  double inv_m_ = 1.0;
   Eigen::Matrix3d I_, I_inv_;
   model::RotorVector rate_up_, rate_down_, speed_min_, speed_max_;
   model::RotorVector cmd_ = model::RotorVector::Zero();
