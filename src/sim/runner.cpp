@@ -11,6 +11,7 @@
 #include "geoflight/control/geometric_controller.hpp"
 #include "geoflight/estimation/mass_estimator.hpp"
 #include "geoflight/estimation/wrench_estimator.hpp"
+#include "geoflight/math/finite.hpp"
 #include "geoflight/math/so3.hpp"
 #include "geoflight/model/allocation.hpp"
 #include "geoflight/planning/apf_planner.hpp"
@@ -189,7 +190,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
   long long err_samples = 0, tail_samples = 0, control_cycles = 0, saturated_cycles = 0, timed_cycles = 0;
   double min_attitude_cos = 1.0;  // cos of the largest attitude error, read as an angle at the end
   const long long tail_from = n_steps - static_cast<long long>(std::llround(2.0 / dt));
-  double min_clearance = INFINITY, max_ad = 0.0;
+  double min_clearance = INFINITY, max_ad_sq = 0.0, max_err_sq = 0.0;  // squares: no sqrt per step
   double control_time_s = 0.0;
   std::size_t goal_index = 0;
   std::string end_status;
@@ -290,7 +291,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       plan.max_repulsive = std::max(plan.max_repulsive, d.force.repulsive.norm());
       if (d.status == planning::ApfStatus::stuck) plan.planner_stuck = true;
     }
-    max_ad = std::max(max_ad, ref.a.norm());
+    max_ad_sq = std::max(max_ad_sq, ref.a.squaredNorm());
 
     // 1b. Lidar and map (online missions): the scan is cast from the true pose.
     if (plan.lidar && t >= next_scan_s - 1e-12) {
@@ -359,7 +360,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     }
 
     // 5. Monitoring: divergence, collisions, goals, errors.
-    if (!xn.all_finite() || xn.p.norm() > 1e5) {
+    if (!math::all_finite(xn.p, xn.v, xn.R, xn.omega, xn.rotor_speed_radps) || xn.p.squaredNorm() > 1e10) {
       end_status = "diverged";
       ++k;
       break;
@@ -381,14 +382,14 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       if (goal_index == sc.mission.goals.size()) s.time_to_goal_s = t + dt;
       else if (plan.dynamic) plan.dynamic->set_goal(sc.mission.goals[goal_index]);
     }
-    const double e = (x_p - ref.p).norm();  // the state the reference of time t was meant for
-    err_sq_sum += e * e;
+    const double e2 = (x_p - ref.p).squaredNorm();  // the state the reference of time t was meant for
+    err_sq_sum += e2;
     ++err_samples;
     if (k >= tail_from) {
-      tail_err_sq += e * e;
+      tail_err_sq += e2;
       ++tail_samples;
     }
-    s.max_position_error_m = std::max(s.max_position_error_m, e);
+    max_err_sq = std::max(max_err_sq, e2);
     min_attitude_cos = std::min(min_attitude_cos, 0.5 * (ctrl.output().R_d.cwiseProduct(xn.R).sum() - 1.0));  // tr(R_d^T R)
 
     // 6. Log.
@@ -450,7 +451,8 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     s.max_repulsive_force = plan.max_repulsive;
     s.path_length_m = plan.path_length;
   }
-  s.max_desired_acceleration_mps2 = max_ad;
+  s.max_desired_acceleration_mps2 = std::sqrt(max_ad_sq);
+  s.max_position_error_m = std::sqrt(max_err_sq);
   if (plan.online) {
     s.occupied_voxels = static_cast<long long>(plan.map->occupied_voxels());
     s.local_minima_escaped = plan.escape->local_minima_escaped();

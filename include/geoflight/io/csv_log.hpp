@@ -17,6 +17,8 @@ namespace geoflight::io {
 
 /// Writes v with 10 significant digits (trailing zeros dropped), fixed notation for
 /// 1e-4 <= |v| < 1e10 and d.ddde+XX otherwise; "nan", "inf", "-inf". Returns the end.
+/// `out` must have room for 32 characters: the digits are moved in fixed-size blocks, so
+/// bytes past the returned end may be overwritten.
 char* format_number(char* out, double v) noexcept;
 
 class CsvLog {
@@ -66,6 +68,18 @@ inline const Pow10& pow10() {
   static const Pow10 p;
   return p;
 }
+/// The five decimal digits of n < 100000.
+inline void write5(char* out, std::uint32_t n) noexcept {
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  const std::uint32_t top = n / 10000, rest = n - top * 10000;
+  const std::uint32_t a = rest / 100, b = rest - a * 100;
+  out[0] = static_cast<char>('0' + top);
+  std::memcpy(out + 1, kPairs + 2 * a, 2);
+  std::memcpy(out + 3, kPairs + 2 * b, 2);
+}
 }  // namespace detail
 
 inline char* format_number(char* p, double v) noexcept {
@@ -84,48 +98,47 @@ inline char* format_number(char* p, double v) noexcept {
   }
   if (v < 1e-280 || v > 1e280) return p + std::snprintf(p, 24, "%.9e", v);  // beyond the table
   constexpr int kDigits = 10;
-  constexpr std::int64_t kLow = 1000000000LL, kHigh = 10000000000LL;  // 10^(kDigits-1), 10^kDigits
+  constexpr std::uint64_t kLow = 1000000000ULL, kHigh = 10000000000ULL;  // 10^(kDigits-1), 10^kDigits
   const detail::Pow10& pw = detail::pow10();
   // Decimal exponent from the binary one (log10(2) ~ 78913 / 2^18), corrected by one compare.
   std::uint64_t bits;
   std::memcpy(&bits, &v, sizeof bits);
   const int e2 = static_cast<int>((bits >> 52) & 0x7ff) - 1023;
   int e = (e2 * 78913) >> 18;
-  std::int64_t m = static_cast<std::int64_t>(v * pw(kDigits - 1 - e) + 0.5);
-  if (m >= kHigh) m = static_cast<std::int64_t>(v * pw(kDigits - 2 - e) + 0.5), ++e;
-  if (m < kLow) m = static_cast<std::int64_t>(v * pw(kDigits - e) + 0.5), --e;
+  std::uint64_t m = static_cast<std::uint64_t>(v * pw(kDigits - 1 - e) + 0.5);
+  if (m >= kHigh) m = static_cast<std::uint64_t>(v * pw(kDigits - 2 - e) + 0.5), ++e;
+  if (m < kLow) m = static_cast<std::uint64_t>(v * pw(kDigits - e) + 0.5), --e;
   if (m >= kHigh) m /= 10, ++e;  // rounding carried into an eleventh digit
-  static constexpr char kPairs[] =
-      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-      "8081828384858687888990919293949596979899";
-  char digits[kDigits];
-  for (int i = kDigits - 2; i >= 0; i -= 2) {
-    const int pair = static_cast<int>(m % 100);
-    m /= 100;
-    digits[i] = kPairs[2 * pair];
-    digits[i + 1] = kPairs[2 * pair + 1];
-  }
+  // Ten digits as two 32-bit halves of five (cheaper than 64-bit division), padded with '0'
+  // so that the copies below can move fixed 16-byte blocks.
+  char digits[32];
+  std::memset(digits, '0', sizeof digits);
+  const auto hi = static_cast<std::uint32_t>(m / 100000);
+  detail::write5(digits, hi);
+  detail::write5(digits + 5, static_cast<std::uint32_t>(m - std::uint64_t{hi} * 100000));
   int nd = kDigits;
   while (nd > 1 && digits[nd - 1] == '0') --nd;
   if (e >= -4 && e < kDigits) {
     if (e < 0) {
-      *p++ = '0', *p++ = '.';
-      for (int i = -1; i > e; --i) *p++ = '0';
-      for (int i = 0; i < nd; ++i) *p++ = digits[i];
-    } else {
-      for (int i = 0; i <= e; ++i) *p++ = i < nd ? digits[i] : '0';
-      if (nd > e + 1) {
-        *p++ = '.';
-        for (int i = e + 1; i < nd; ++i) *p++ = digits[i];
-      }
+      std::memcpy(p, "0.000000", 8);  // "0." and -e-1 zeros
+      p += 1 - e;
+      std::memcpy(p, digits, 16);
+      return p + nd;
+    }
+    std::memcpy(p, digits, 16);
+    p += e + 1;
+    if (nd > e + 1) {
+      *p++ = '.';
+      std::memcpy(p, digits + e + 1, 16);
+      p += nd - e - 1;
     }
     return p;
   }
   *p++ = digits[0];
   if (nd > 1) {
     *p++ = '.';
-    for (int i = 1; i < nd; ++i) *p++ = digits[i];
+    std::memcpy(p, digits + 1, 16);
+    p += nd - 1;
   }
   *p++ = 'e';
   if (e < 0) *p++ = '-', e = -e;
