@@ -9,13 +9,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <string_view>
 
 #include "geoflight/scenario/scenario.hpp"
 #include "geoflight/sim/runner.hpp"
 
 namespace {
 
-void write_file(const std::filesystem::path& p, const std::string& text) {
+void write_file(const std::filesystem::path& p, std::string_view text) {
   std::ofstream out(p, std::ios::binary);
   out << text;
   if (!out) throw std::runtime_error("cannot write " + p.string());

@@ -19,7 +19,7 @@ double initial_peak_acceleration(const io::CsvLog& log, double seconds) {
   const auto& cols = log.columns();
   std::size_t ax = 0;
   while (cols[ax] != "ad_x_mps2") ++ax;
-  std::istringstream in(log.text());
+  std::istringstream in(std::string(log.text()));
   std::string line;
   std::getline(in, line);  // header
   double peak = 0.0;

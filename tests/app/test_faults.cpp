@@ -16,7 +16,7 @@ std::string data(const std::string& name) { return std::string(GEOFLIGHT_DATA_DI
 
 /// Every number in the log is finite and every rotor speed within [0, 838] rad/s.
 void expect_finite_log(const io::CsvLog& log) {
-  std::istringstream in(log.text());
+  std::istringstream in(std::string(log.text()));
   std::string line;
   std::getline(in, line);
   std::size_t first_rotor = 0;

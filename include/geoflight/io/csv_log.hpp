@@ -10,7 +10,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace geoflight::io {
@@ -24,35 +26,63 @@ char* format_number(char* out, double v) noexcept;
 class CsvLog {
  public:
   explicit CsvLog(std::vector<std::string> columns) : columns_(std::move(columns)) {
-    for (std::size_t i = 0; i < columns_.size(); ++i) text_ += (i ? "," : "") + columns_[i];
-    text_ += '\n';
+    std::string header;
+    for (std::size_t i = 0; i < columns_.size(); ++i) header += (i ? "," : "") + columns_[i];
+    header += '\n';
+    ensure(header.size());
+    std::memcpy(buf_.get(), header.data(), header.size());
+    size_ = header.size();
   }
-  void reserve_rows(std::size_t rows) { text_.reserve(text_.size() + rows * columns_.size() * 14); }
+  /// Room for `rows` more rows at a typical 14 characters a number (the pages are only
+  /// touched when written).
+  void reserve_rows(std::size_t rows) { ensure(size_ + rows * columns_.size() * 14); }
 
   /// Appends one row; `values` must hold one number per column. Formats straight into the
-  /// text's storage (a number takes at most 32 characters).
+  /// buffer (a number takes at most 32 characters; the buffer is not zero-filled first).
   void row(const double* values, std::size_t n) {
-    const std::size_t used = text_.size();
-    if (text_.capacity() < used + 33 * n + 1) text_.reserve(2 * (used + 33 * n + 1));
-    text_.resize(used + 33 * n + 1);
-    char* const begin = &text_[used];
+    ensure(size_ + 33 * n + 1);
+    char* const begin = buf_.get() + size_;
     char* p = begin;
     for (std::size_t i = 0; i < n; ++i) {
       if (i) *p++ = ',';
       p = format_number(p, values[i]);
     }
     *p++ = '\n';
-    text_.resize(used + static_cast<std::size_t>(p - begin));
+    size_ += static_cast<std::size_t>(p - begin);
     ++rows_;
   }
 
   const std::vector<std::string>& columns() const noexcept { return columns_; }
-  const std::string& text() const noexcept { return text_; }
+  /// The whole file: header and rows.
+  std::string_view text() const noexcept { return {buf_.get(), size_}; }
   std::size_t rows() const noexcept { return rows_; }
 
+  CsvLog(CsvLog&&) noexcept = default;
+  CsvLog& operator=(CsvLog&&) noexcept = default;
+  CsvLog(const CsvLog& o) : columns_(o.columns_), rows_(o.rows_) {
+    ensure(o.size_);
+    if (o.size_) std::memcpy(buf_.get(), o.buf_.get(), o.size_);
+    size_ = o.size_;
+  }
+  CsvLog& operator=(const CsvLog& o) {
+    if (this != &o) *this = CsvLog(o);
+    return *this;
+  }
+
  private:
+  /// Capacity for `need` characters, growing geometrically; new storage is left uninitialised.
+  void ensure(std::size_t need) {
+    if (need <= capacity_) return;
+    const std::size_t cap = std::max(need, 2 * capacity_);
+    std::unique_ptr<char[]> grown(new char[cap]);
+    if (size_) std::memcpy(grown.get(), buf_.get(), size_);
+    buf_ = std::move(grown);
+    capacity_ = cap;
+  }
+
   std::vector<std::string> columns_;
-  std::string text_;
+  std::unique_ptr<char[]> buf_;
+  std::size_t size_ = 0, capacity_ = 0;
   std::size_t rows_ = 0;
 };
 

@@ -54,24 +54,19 @@ class MinJerkTrajectory {
     const std::size_t i = std::min(
         static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1,
         t_.size() - 2);
-    const double h = t_[i + 1] - t_[i];
-    const double x = (t - t_[i]) / h;  // normalised time tau in [0, 1)
-    const double x2 = x * x, x3 = x2 * x, x4 = x3 * x, x5 = x4 * x;
-    using Row6 = Eigen::Matrix<double, 6, 1>;
-    const double ih = 1.0 / h, ih2 = ih * ih, ih3 = ih2 * ih, ih4 = ih3 * ih;
-    const Row6 b0(1.0, x, x2, x3, x4, x5);
-    const Row6 b1 = Row6(0.0, 1.0, 2.0 * x, 3.0 * x2, 4.0 * x3, 5.0 * x4) * ih;
-    const Row6 b2 = Row6(0.0, 0.0, 2.0, 6.0 * x, 12.0 * x2, 20.0 * x3) * ih2;
-    const Row6 b3 = Row6(0.0, 0.0, 0.0, 6.0, 24.0 * x, 60.0 * x2) * ih3;
-    const Row6 b4 = Row6(0.0, 0.0, 0.0, 0.0, 24.0, 120.0 * x) * ih4;
-    const Coefficients& c = coeff_[i];
+    // Each derivative is a polynomial in s = t - t_i with precomputed coefficients: no
+    // division and no multiplications by the zeros of the differentiated basis.
+    const Segment& g = segments_[i];
+    const double s1 = t - t_[i], s2 = s1 * s1, s3 = s2 * s1;
+    const Eigen::Matrix<double, 6, 1> pw(1.0, s1, s2, s3, s2 * s2, s2 * s3);
+    const Eigen::Vector4d d0 = g.d0 * pw, d1 = g.d1 * pw.head<5>(), d2 = g.d2 * pw.head<4>();
+    const Eigen::Vector4d d3 = g.d3 * pw.head<3>(), d4 = g.d4 * pw.head<2>();
     FlatReference r;
-    const Eigen::Vector4d d0 = c * b0, d1 = c * b1, d2 = c * b2;
     r.p = d0.head<3>();
     r.v = d1.head<3>();
     r.a = d2.head<3>();
-    r.j = c.topRows<3>() * b3;
-    r.s = c.topRows<3>() * b4;
+    r.j = d3.head<3>();
+    r.s = d4.head<3>();
     r.yaw = d0(3);
     r.yaw_rate = d1(3);
     r.yaw_acc = d2(3);
@@ -86,6 +81,15 @@ class MinJerkTrajectory {
  private:
   // Per segment: rows x, y, z, yaw; column i multiplies tau^i, with tau = (t - t_k) / h_k.
   using Coefficients = Eigen::Matrix<double, 4, 6>;
+  // The same polynomial and its derivatives up to snap in s = t - t_k: column i of d_m
+  // multiplies s^i in the m-th derivative.
+  struct Segment {
+    Eigen::Matrix<double, 4, 6> d0;
+    Eigen::Matrix<double, 4, 5> d1;
+    Eigen::Matrix<double, 4, 4> d2;
+    Eigen::Matrix<double, 4, 3> d3;
+    Eigen::Matrix<double, 4, 2> d4;
+  };
   using Block = Eigen::Matrix2d;             // rows/cols: (v, a) of one knot
   using Rhs = Eigen::Matrix<double, 2, 4>;   // (v, a) x (x, y, z, yaw)
 
@@ -201,20 +205,30 @@ class MinJerkTrajectory {
 
   void build_segments(const Knots& k) {
     const std::size_t n = t_.size();
-    coeff_.resize(n - 1);
+    segments_.resize(n - 1);
     for (std::size_t i = 0; i + 1 < n; ++i) {
       const double h = t_[i + 1] - t_[i];
       // Quintic Hermite in tau with scaled end derivatives V = v h, A = a h^2.
       const Eigen::Vector4d dP = k.p[i + 1] - k.p[i];
       const Eigen::Vector4d V0 = k.v[i] * h, V1 = k.v[i + 1] * h;
       const Eigen::Vector4d A0 = k.a[i] * (h * h), A1 = k.a[i + 1] * (h * h);
-      Coefficients& c = coeff_[i];
+      Coefficients c;
       c.col(0) = k.p[i];
       c.col(1) = V0;
       c.col(2) = 0.5 * A0;
       c.col(3) = 10.0 * dP - 6.0 * V0 - 4.0 * V1 - 1.5 * A0 + 0.5 * A1;
       c.col(4) = -15.0 * dP + 8.0 * V0 + 7.0 * V1 + 1.5 * A0 - A1;
       c.col(5) = 6.0 * dP - 3.0 * V0 - 3.0 * V1 - 0.5 * A0 + 0.5 * A1;
+      // tau^j = s^j / h^j, and d^m/ds^m s^j = j!/(j-m)! s^(j-m).
+      Segment& g = segments_[i];
+      Coefficients a;
+      double hj = 1.0;
+      for (int j = 0; j < 6; ++j, hj *= h) a.col(j) = c.col(j) / hj;
+      for (int j = 0; j < 6; ++j) g.d0.col(j) = a.col(j);
+      for (int j = 0; j < 5; ++j) g.d1.col(j) = (j + 1.0) * a.col(j + 1);
+      for (int j = 0; j < 4; ++j) g.d2.col(j) = (j + 1.0) * (j + 2.0) * a.col(j + 2);
+      for (int j = 0; j < 3; ++j) g.d3.col(j) = (j + 1.0) * (j + 2.0) * (j + 3.0) * a.col(j + 3);
+      for (int j = 0; j < 2; ++j) g.d4.col(j) = (j + 1.0) * (j + 2.0) * (j + 3.0) * (j + 4.0) * a.col(j + 4);
     }
     start_ = k.p.front();
     end_ = k.p.back();
@@ -229,7 +243,7 @@ class MinJerkTrajectory {
   }
 
   std::vector<double> t_;
-  std::vector<Coefficients> coeff_;
+  std::vector<Segment> segments_;
   Eigen::Vector4d start_ = Eigen::Vector4d::Zero(), end_ = Eigen::Vector4d::Zero();
 };
 
