@@ -225,3 +225,33 @@ TEST(Controller, NonFiniteReferenceHoldsTheLastGoodOne) {
   EXPECT_NEAR(out.wrench.u_T_N, w_good.u_T_N, 1e-12);
   EXPECT_LT((out.wrench.tau_Nm - w_good.tau_Nm).norm(), 1e-12);
 }
+
+TEST(Controller, TorqueIsEquationThirteenForDiagonalAndFullInertia) {
+  // tau = -K_R e_R - K_omega e_omega + omega x J omega - J (S(omega) R^T R_d omega_d -
+  // R^T R_d omega_dot_d), written out here with full matrices, against the controller (which
+  // takes a shortcut for a diagonal J) over random attitudes and rates.
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const bool full : {false, true}) {
+    model::QuadrotorParams v = model::ardrone();
+    if (full) v.inertia_kgm2 << 0.0347563, 0.002, -0.001, 0.002, 0.0458929, 0.003, -0.001, 0.003, 0.0977;
+    for (auto& r : v.rotors) r.speed_max_radps = 1e5;  // no torque clamp in the way
+    control::GeometricController c(v, control::ControllerParams{});
+    const control::GeometricGains k = control::ControllerParams{}.gains;
+    const Eigen::Matrix3d& J = v.inertia_kgm2;
+    for (int i = 0; i < 200; ++i) {
+      sim::RigidBodyState x;
+      x.R = math::exp_so3(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+      x.omega = 2.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+      const Eigen::Matrix3d Rd = math::exp_so3(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+      const Eigen::Vector3d wd(u(rng), u(rng), u(rng)), wdd(u(rng), u(rng), u(rng));
+      const control::ControllerOutput& out = c.update_attitude(x, Rd, wd, wdd, 14.0);
+      const Eigen::Vector3d e_R = 0.5 * math::vee(Rd.transpose() * x.R - x.R.transpose() * Rd);
+      const Eigen::Vector3d e_w = x.omega - x.R.transpose() * Rd * wd;
+      const Eigen::Vector3d tau = -k.K_R.cwiseProduct(e_R) - k.K_omega.cwiseProduct(e_w) + x.omega.cross(J * x.omega) -
+                                  J * (math::hat(x.omega) * x.R.transpose() * Rd * wd - x.R.transpose() * Rd * wdd);
+      ASSERT_LT((out.wrench.tau_Nm - tau).norm(), 1e-12 * (1.0 + tau.norm())) << (full ? "full J" : "diagonal J");
+      ASSERT_LT((out.e_R - e_R).norm(), 1e-14);
+    }
+  }
+}

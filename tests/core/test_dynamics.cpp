@@ -150,3 +150,20 @@ TEST(Dynamics, GroundHoldsTheVehicleUntilThrustLiftsIt) {
   EXPECT_EQ(s.state().p.z(), 0.0);
   EXPECT_EQ(s.state().v.norm(), 0.0);
 }
+
+TEST(Dynamics, TorqueFreeDiagonalBodyConservesEnergyAndAngularMomentum) {
+  // The simulator's shortcut for a diagonal inertia (the ArDrone's) keeps the same invariants.
+  const model::QuadrotorParams p = model::ardrone();
+  ASSERT_TRUE(p.inertia_kgm2.isDiagonal(0.0));
+  sim::QuadrotorSim s = free_body(1e-3, p);
+  sim::RigidBodyState x0;
+  x0.omega = Eigen::Vector3d(1.2, -0.4, 0.9);
+  s.reset(x0);
+  const Eigen::Matrix3d& I = p.inertia_kgm2;
+  const double E0 = 0.5 * x0.omega.dot(I * x0.omega);
+  const Eigen::Vector3d L0 = I * x0.omega;
+  for (int k = 0; k < 100000; ++k) s.step(model::RotorVector::Zero());
+  const sim::RigidBodyState& x = s.state();
+  EXPECT_LT(std::abs(0.5 * x.omega.dot(I * x.omega) - E0) / E0, 1e-6);
+  EXPECT_LT((x.R * I * x.omega - L0).norm() / L0.norm(), 1e-6);
+}

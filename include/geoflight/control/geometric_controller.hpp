@@ -87,6 +87,8 @@ class GeometricController {
     inv_m_ = 1.0 / m_;
     g_ = nominal.gravity_mps2;
     I_ = nominal.inertia_kgm2;
+    I_diagonal_ = I_.isDiagonal(0.0);
+    I_diag_ = I_.diagonal();
     double t_max = 0.0, t_min = 0.0;
     for (const auto& r : nominal.rotors) {
       t_max += r.c_T * r.speed_max_radps * r.speed_max_radps;
@@ -242,9 +244,12 @@ class GeometricController {
     const Eigen::Vector3d omega_d_body = RtRd * last_.omega_d;
     const Eigen::Vector3d e_omega = x.omega - omega_d_body;
     const GeometricGains& k = params_.gains;
-    const Eigen::Vector3d Iw = I_ * x.omega;
-    Eigen::Vector3d tau = -k.K_R.cwiseProduct(e_R) - k.K_omega.cwiseProduct(e_omega) + x.omega.cross(Iw) -
-                          I_ * (x.omega.cross(omega_d_body) - RtRd * last_.omega_dot_d) - tau_e_hat_;
+    // Eq. (13): -K_R e_R - K_omega e_omega + omega x J omega - J (S(omega) R^T R_d omega_d -
+    // R^T R_d omega_dot_d); a diagonal J (the usual case) skips two full 3x3 products.
+    const Eigen::Vector3d ff = x.omega.cross(omega_d_body) - RtRd * last_.omega_dot_d;
+    const Eigen::Vector3d Iw = I_diagonal_ ? Eigen::Vector3d(I_diag_.cwiseProduct(x.omega)) : Eigen::Vector3d(I_ * x.omega);
+    const Eigen::Vector3d Iff = I_diagonal_ ? Eigen::Vector3d(I_diag_.cwiseProduct(ff)) : Eigen::Vector3d(I_ * ff);
+    Eigen::Vector3d tau = -k.K_R.cwiseProduct(e_R) - k.K_omega.cwiseProduct(e_omega) + x.omega.cross(Iw) - Iff - tau_e_hat_;
     double u_T = last_.F_d.dot(R.col(2));
     if (!(u_T >= params_.thrust_min_N && u_T <= params_.thrust_max_N)) {
       u_T = std::clamp(std::isfinite(u_T) ? u_T : params_.thrust_min_N, params_.thrust_min_N, params_.thrust_max_N);
@@ -329,6 +334,8 @@ class GeometricController {
   ControllerParams params_;
   double m_ = 1.0, inv_m_ = 1.0, g_ = 9.81;
   Eigen::Matrix3d I_ = Eigen::Matrix3d::Identity();
+  bool I_diagonal_ = true;
+  Eigen::Vector3d I_diag_ = Eigen::Vector3d::Ones();
   Eigen::Vector3d f_e_hat_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d tau_e_hat_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d tau_max_ = Eigen::Vector3d::Zero();
