@@ -41,37 +41,54 @@ inline DesiredAttitude desired_attitude(const Eigen::Vector3d& F, const Eigen::V
                                         const Eigen::Vector3d& fallback_heading) noexcept {
   constexpr double kSingular = 1e-6;  // |z_b,d x x_c| below this: heading undefined
   DesiredAttitude out;
-  Eigen::Vector3d xc(heading.cos_psi, heading.sin_psi, 0.0);
-  Eigen::Vector3d yc(-heading.sin_psi, heading.cos_psi, 0.0);
+  const double c = heading.cos_psi, s = heading.sin_psi;
   double dpsi = heading.rate_radps, ddpsi = heading.acc_radps2;
   // y_b,d is the direction of F_d x x_c: normalising that (rather than z_b,d x x_c) lets the
-  // two square roots and divisions run side by side instead of one after the other.
-  Eigen::Vector3d C = F.cross(xc);
-  double C2 = C.squaredNorm();
+  // two square roots and divisions run side by side instead of one after the other. With
+  // x_c = [c, s, 0] and y_c = [-s, c, 0] horizontal, F_d x x_c = [-F_z s, F_z c, F_x s - F_y c]
+  // and every product with x_c or y_c has two terms.
   const double F2 = F.squaredNorm();
-  if (C2 < kSingular * kSingular * F2) {
+  const double Cz = F.x() * s - F.y() * c;
+  Eigen::Vector3d C(-F.z() * s, F.z() * c, Cz);
+  double C2 = F.z() * F.z() + Cz * Cz;
+  double n = 0.0, inv_n = 0.0, inv_n_C = 0.0;
+  Eigen::Vector3d b1, b2, b3;
+  double S = 0.0, b3_xc = 0.0, b1_yc = 0.0, b2_yc = 0.0, b3_yc = 0.0;
+  if (!(C2 < kSingular * kSingular * F2)) {
+    n = std::sqrt(F2);
+    inv_n = 1.0 / n;
+    const double n_C = std::sqrt(C2);
+    inv_n_C = 1.0 / n_C;
+    b3 = F * inv_n;
+    b2 = C * inv_n_C;
+    b1 = b2.cross(b3);
+    S = n_C * inv_n;  // b1 . x_c = |F_d x x_c| / |F_d|
+    b3_xc = (F.x() * c + F.y() * s) * inv_n;
+    b3_yc = -Cz * inv_n;
+    b2_yc = F.z() * inv_n_C;  // C . y_c = F_z
+    b1_yc = b1.y() * c - b1.x() * s;
+  } else {
     out.heading_singular = true;
-    xc = fallback_heading;
+    Eigen::Vector3d xc = fallback_heading;
     // A fallback parallel to z_b,d too: any axis orthogonal to it will do.
     if (F.cross(xc).squaredNorm() < kSingular * kSingular * F2) xc = F.unitOrthogonal();
-    dpsi = ddpsi = 0.0;
-    yc.setZero();
+    dpsi = ddpsi = 0.0;  // and the y_c terms drop out with them
     C = F.cross(xc);
     C2 = C.squaredNorm();
+    n = std::sqrt(F2);
+    inv_n = 1.0 / n;
+    inv_n_C = 1.0 / std::sqrt(C2);
+    b3 = F * inv_n;
+    b2 = C * inv_n_C;
+    b1 = b2.cross(b3);
+    S = b1.dot(xc);
+    b3_xc = b3.dot(xc);
   }
-  const double n = std::sqrt(F2);
-  const double inv_n = 1.0 / n;
-  const double inv_n_C = 1.0 / std::sqrt(C2);
-  const Eigen::Vector3d b3 = F * inv_n;
-  const Eigen::Vector3d b2 = C * inv_n_C;
-  const Eigen::Vector3d b1 = b2.cross(b3);
   out.R_d.col(0) = b1;
   out.R_d.col(1) = b2;
   out.R_d.col(2) = b3;
 
-  const double S = b1.dot(xc);
   const double inv_S = n * inv_n_C;  // S = |F_d x x_c| / |F_d|
-  const double b3_xc = b3.dot(xc), b1_yc = b1.dot(yc), b2_yc = b2.dot(yc), b3_yc = b3.dot(yc);
   const double dn = b3.dot(dF);
   const double wx = -b2.dot(dF) * inv_n;
   const double wy = b1.dot(dF) * inv_n;
@@ -84,7 +101,7 @@ inline DesiredAttitude desired_attitude(const Eigen::Vector3d& F, const Eigen::V
   // (w_z S)' = w_x' b3.x_c + w_x (b3'.x_c + psi' b3.y_c) + psi' b2'.y_c + psi'' b2.y_c, with
   // b3'.x_c = w_y S, and S' = b1'.x_c + psi' b1.y_c = -w_y b3.x_c + psi' b1.y_c.
   const double dS = -wy * b3_xc + dpsi * b1_yc;
-  const double dN = dwx * b3_xc + wx * (wy * S + dpsi * b3_yc) + dpsi * (wx * b3_yc - wz * b1_yc) + ddpsi * b2_yc;
+  const double dN = (dwx * b3_xc + wx * wy * S) + (dpsi * (2.0 * wx * b3_yc - wz * b1_yc) + ddpsi * b2_yc);
   const double dwz = (dN - wz * dS) * inv_S;
   out.omega_dot_d = Eigen::Vector3d(dwx, dwy, dwz);
   return out;
