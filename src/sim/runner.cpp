@@ -244,6 +244,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
   };
 
   const long long progress_every = std::max<long long>(1, n_steps / 100);
+  const double goal_tolerance_sq = sc.mission.goal_tolerance_m * sc.mission.goal_tolerance_m;
   long long k = 0;
   for (; k < n_steps; ++k) {
     const double t = k * dt;
@@ -376,7 +377,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       }
     }
     if (goal_index < sc.mission.goals.size() &&
-        (xn.p - sc.mission.goals[goal_index]).norm() < sc.mission.goal_tolerance_m) {
+        (xn.p - sc.mission.goals[goal_index]).squaredNorm() < goal_tolerance_sq) {
       ++goal_index;
       s.goals_reached = static_cast<int>(goal_index);
       if (goal_index == sc.mission.goals.size()) s.time_to_goal_s = t + dt;

@@ -15,6 +15,11 @@
 #include <string_view>
 #include <vector>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
 namespace geoflight::io {
 
 /// Writes v with 10 significant digits (trailing zeros dropped), fixed notation for
@@ -75,9 +80,24 @@ class CsvLog {
     if (need <= capacity_) return;
     const std::size_t cap = std::max(need, 2 * capacity_);
     std::unique_ptr<char[]> grown(new char[cap]);
+    prefault(grown.get() + size_, cap - size_);
     if (size_) std::memcpy(grown.get(), buf_.get(), size_);
     buf_ = std::move(grown);
     capacity_ = cap;
+  }
+
+  /// Maps the pages in one call rather than one page fault per 4 KiB as the rows arrive
+  /// (300 faults, about 0.1 ms, in a 25 s flight logged at 100 Hz). Best effort: Linux 5.14+.
+  static void prefault(char* p, std::size_t n) noexcept {
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+    const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+    const std::uintptr_t a = (reinterpret_cast<std::uintptr_t>(p) + page - 1) & ~(page - 1);
+    const std::uintptr_t b = (reinterpret_cast<std::uintptr_t>(p) + n) & ~(page - 1);
+    if (b > a) (void)madvise(reinterpret_cast<void*>(a), b - a, MADV_POPULATE_WRITE);
+#else
+    (void)p;
+    (void)n;
+#endif
   }
 
   std::vector<std::string> columns_;
