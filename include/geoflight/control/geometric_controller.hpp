@@ -17,6 +17,7 @@
 #include "geoflight/control/desired_attitude.hpp"
 #include "geoflight/math/finite.hpp"
 #include "geoflight/math/so3.hpp"
+#include "geoflight/model/inertia.hpp"
 #include "geoflight/model/quadrotor.hpp"
 #include "geoflight/model/wrench.hpp"
 #include "geoflight/sim/rigid_body_state.hpp"
@@ -86,9 +87,7 @@ class GeometricController {
     m_ = nominal.mass_kg;
     inv_m_ = 1.0 / m_;
     g_ = nominal.gravity_mps2;
-    I_ = nominal.inertia_kgm2;
-    I_diagonal_ = I_.isDiagonal(0.0);
-    I_diag_ = I_.diagonal();
+    J_ = model::Inertia(nominal.inertia_kgm2);
     double t_max = 0.0, t_min = 0.0;
     for (const auto& r : nominal.rotors) {
       t_max += r.c_T * r.speed_max_radps * r.speed_max_radps;
@@ -245,11 +244,10 @@ class GeometricController {
     const Eigen::Vector3d e_omega = x.omega - omega_d_body;
     const GeometricGains& k = params_.gains;
     // Eq. (13): -K_R e_R - K_omega e_omega + omega x J omega - J (S(omega) R^T R_d omega_d -
-    // R^T R_d omega_dot_d); a diagonal J (the usual case) skips two full 3x3 products.
+    // R^T R_d omega_dot_d).
     const Eigen::Vector3d ff = x.omega.cross(omega_d_body) - RtRd * last_.omega_dot_d;
-    const Eigen::Vector3d Iw = I_diagonal_ ? Eigen::Vector3d(I_diag_.cwiseProduct(x.omega)) : Eigen::Vector3d(I_ * x.omega);
-    const Eigen::Vector3d Iff = I_diagonal_ ? Eigen::Vector3d(I_diag_.cwiseProduct(ff)) : Eigen::Vector3d(I_ * ff);
-    Eigen::Vector3d tau = -k.K_R.cwiseProduct(e_R) - k.K_omega.cwiseProduct(e_omega) + x.omega.cross(Iw) - Iff - tau_e_hat_;
+    Eigen::Vector3d tau = -k.K_R.cwiseProduct(e_R) - k.K_omega.cwiseProduct(e_omega) + x.omega.cross(J_.times(x.omega)) -
+                          J_.times(ff) - tau_e_hat_;
     double u_T = last_.F_d.dot(R.col(2));
     if (!(u_T >= params_.thrust_min_N && u_T <= params_.thrust_max_N)) {
       u_T = std::clamp(std::isfinite(u_T) ? u_T : params_.thrust_min_N, params_.thrust_min_N, params_.thrust_max_N);
@@ -299,7 +297,7 @@ class GeometricController {
  private:
   /// Finite, and R a rotation: anything else is a corrupted state, not a flight condition.
   static bool state_finite(const sim::RigidBodyState& x) noexcept {
-    if (!math::all_finite3(x.p, x.v, x.R.col(0), x.R.col(1), x.R.col(2), x.omega)) return false;
+    if (!math::all_finite(((x.p + x.v) + (x.R.col(0) + x.R.col(1))) + (x.R.col(2) + x.omega))) return false;
     // ||R^T R - I||_F^2 from the six distinct column products, and det R = c2 . (c0 x c1).
     const auto c0 = x.R.col(0), c1 = x.R.col(1), c2 = x.R.col(2);
     const double d0 = c0.squaredNorm() - 1.0, d1 = c1.squaredNorm() - 1.0, d2 = c2.squaredNorm() - 1.0;
@@ -309,7 +307,7 @@ class GeometricController {
   }
 
   static bool reference_finite(const trajectory::FlatReference& r) noexcept {
-    return math::all_finite3(r.p, r.v, r.a, r.j, r.s, Eigen::Vector3d(r.yaw, r.yaw_rate, r.yaw_acc));
+    return math::all_finite(((r.p + r.v) + (r.a + r.j)) + (r.s + Eigen::Vector3d(r.yaw, r.yaw_rate, r.yaw_acc)));
   }
 
   /// The reference to use this cycle: the given one when finite, else the last finite one
@@ -333,9 +331,7 @@ class GeometricController {
 
   ControllerParams params_;
   double m_ = 1.0, inv_m_ = 1.0, g_ = 9.81;
-  Eigen::Matrix3d I_ = Eigen::Matrix3d::Identity();
-  bool I_diagonal_ = true;
-  Eigen::Vector3d I_diag_ = Eigen::Vector3d::Ones();
+  model::Inertia J_;
   Eigen::Vector3d f_e_hat_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d tau_e_hat_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d tau_max_ = Eigen::Vector3d::Zero();

@@ -18,18 +18,12 @@ double finite_probe(const Eigen::DenseBase<Derived>& x) noexcept {
 }  // namespace detail
 
 /// True when every coefficient of every argument (Eigen objects or doubles) is finite and
-/// their sum does not overflow.
+/// their sum does not overflow. The arguments are summed in order; for many vectors of one
+/// size, pass their vertical sum as one expression, e.g. all_finite((a + b) + (c + d)): a
+/// chain of 18 scalar additions alone holds up the out-of-order window for ~50 cycles.
 template <typename... T>
 bool all_finite(const T&... x) noexcept {
   return std::isfinite((detail::finite_probe(x) + ...));
-}
-
-/// The same for 3-vectors, summed as a tree: a serial chain of 18 additions would hold up
-/// the out-of-order window for about 50 cycles on its own.
-inline bool all_finite3(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                        const Eigen::Vector3d& d, const Eigen::Vector3d& e, const Eigen::Vector3d& f) noexcept {
-  const Eigen::Vector3d s = ((a + b) + (c + d)) + (e + f);
-  return std::isfinite((s.x() + s.y()) + s.z());
 }
 
 }  // namespace geoflight::math

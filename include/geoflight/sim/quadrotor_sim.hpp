@@ -19,6 +19,7 @@
 #include <stdexcept>
 
 #include "geoflight/math/so3.hpp"
+#include "geoflight/model/inertia.hpp"
 #include "geoflight/model/quadrotor.hpp"
 #include "geoflight/sim/rigid_body_state.hpp"
 
@@ -49,11 +50,7 @@ class QuadrotorSim {
     A_ = model::allocation_matrix(plant_);
     A_eff_ = A_;
     inv_m_ = 1.0 / plant_.mass_kg;
-    I_ = plant_.inertia_kgm2;
-    I_inv_ = I_.inverse();
-    I_diagonal_ = I_.isDiagonal(0.0);
-    I_diag_ = I_.diagonal();
-    I_inv_diag_ = I_inv_.diagonal();
+    J_ = model::Inertia(plant_.inertia_kgm2);
     for (int i = 0; i < model::kRotors; ++i) {
       const auto& r = plant_.rotors[i];
       rate_up_(i) = r.spin_up_time_constant_s > 0.0 ? 1.0 / r.spin_up_time_constant_s : 0.0;
@@ -156,12 +153,7 @@ class QuadrotorSim {
     d.R.col(0) = om.z() * x.R.col(1) - om.y() * x.R.col(2);
     d.R.col(1) = om.x() * x.R.col(2) - om.z() * x.R.col(0);
     d.R.col(2) = om.y() * x.R.col(0) - om.x() * x.R.col(1);
-    // Euler's equation; a diagonal inertia (the usual case) skips two full 3x3 products.
-    if (I_diagonal_) {
-      d.omega = I_inv_diag_.cwiseProduct(w.head<3>() + ext.tau_e_Nm - om.cross(I_diag_.cwiseProduct(om)));
-    } else {
-      d.omega = I_inv_ * (w.head<3>() + ext.tau_e_Nm - om.cross(I_ * om));
-    }
+    d.omega = J_.inverse_times(w.head<3>() + ext.tau_e_Nm - om.cross(J_.times(om)));  // Euler's equation
     const model::RotorVector e = cmd_ - x.rotor_speed_radps;
     d.rotor = (e.array() > 0.0).select(rate_up_, rate_down_).cwiseProduct(e);
     return d;
@@ -184,9 +176,7 @@ class QuadrotorSim {
   Eigen::Matrix4d A_;
   Eigen::Matrix4d A_eff_;  ///< A_ with each rotor's column scaled by its effectiveness
   double inv_m_ = 1.0;
-  Eigen::Matrix3d I_, I_inv_;
-  bool I_diagonal_ = false;
-  Eigen::Vector3d I_diag_, I_inv_diag_;
+  model::Inertia J_;
   model::RotorVector rate_up_, rate_down_, speed_min_, speed_max_;
   model::RotorVector cmd_ = model::RotorVector::Zero();
   model::RotorVector effectiveness_ = model::RotorVector::Ones();
