@@ -62,18 +62,6 @@ class CsvLog {
   std::string_view text() const noexcept { return {buf_.get(), size_}; }
   std::size_t rows() const noexcept { return rows_; }
 
-  CsvLog(CsvLog&&) noexcept = default;
-  CsvLog& operator=(CsvLog&&) noexcept = default;
-  CsvLog(const CsvLog& o) : columns_(o.columns_), rows_(o.rows_) {
-    ensure(o.size_);
-    if (o.size_) std::memcpy(buf_.get(), o.buf_.get(), o.size_);
-    size_ = o.size_;
-  }
-  CsvLog& operator=(const CsvLog& o) {
-    if (this != &o) *this = CsvLog(o);
-    return *this;
-  }
-
  private:
   /// Capacity for `need` characters, growing geometrically; new storage is left uninitialised.
   void ensure(std::size_t need) {
