@@ -8,15 +8,20 @@
 #include "geoflight/estimation/wrench_estimator.hpp"
 #include "geoflight/math/so3.hpp"
 
-
 namespace ge = geoflight::estimation;
 
-static void BM_WrenchEstimatorStep(benchmark::State& state) {
+/// The ArDrone's mass and inertia, the order from the benchmark's argument, 10 rad/s cut-off.
+static ge::WrenchEstimatorParams ardrone_params(const benchmark::State& state) {
   ge::WrenchEstimatorParams p;
   p.mass_kg = 1.52;
   p.inertia_kgm2 = Eigen::Vector3d(0.0347563, 0.0458929, 0.0977).asDiagonal();
   p.order = static_cast<int>(state.range(0));
   p.cutoff_radps = 10.0;
+  return p;
+}
+
+static void BM_WrenchEstimatorStep(benchmark::State& state) {
+  ge::WrenchEstimatorParams p = ardrone_params(state);
   p.nominal_dt_s = 1e-3;
   ge::WrenchEstimator est(p);
   // Two alternating, slightly different samples so that nothing is constant-folded.
@@ -46,12 +51,7 @@ BENCHMARK(BM_WrenchEstimatorStep)->Arg(1)->Arg(4)->Arg(6)->Arg(8);
 
 // The one-off cost paid when dt changes (or on the first step): the matrix exponential.
 static void BM_WrenchEstimatorRediscretise(benchmark::State& state) {
-  ge::WrenchEstimatorParams p;
-  p.mass_kg = 1.52;
-  p.inertia_kgm2 = Eigen::Vector3d(0.0347563, 0.0458929, 0.0977).asDiagonal();
-  p.order = static_cast<int>(state.range(0));
-  p.cutoff_radps = 10.0;
-  ge::WrenchEstimator est(p);
+  ge::WrenchEstimator est(ardrone_params(state));
   ge::WrenchEstimatorInput in;
   in.thrust_N = 14.9;
   est.update(in, 1e-3);

@@ -13,10 +13,7 @@ using geoflight::sensors::LidarScanner;
 using geoflight::sensors::Scan;
 
 geoflight::testing::lidar_scene::Scene bench_scene() {
-  geoflight::testing::lidar_scene::Scene s;
-  s.cylinders = {{3.0, 3.0, 0.7, 3.0}, {5.0, 5.5, 0.5, 7.0}, {8.0, 8.0, 0.2, 10.0}};
-  s.boxes = {{{-4.0, -3.0, -4.0}, {-2.0, 1.0, 0.0}}, {{6.0, -5.0, -2.5}, {9.0, -4.0, 0.0}}};
-  s.ground = true;
+  geoflight::testing::lidar_scene::Scene s = geoflight::testing::lidar_scene::benchmark_scene();
   s.cylinder_segments = 800;  // 3 x 3200 + 24 + 2 = 9626 triangles
   return s;
 }

@@ -18,12 +18,11 @@ using geoflight::sensors::LidarParams;
 using geoflight::sensors::LidarScanner;
 using geoflight::sensors::Scan;
 
+// The benchmark scene with two walls, so that more beams return.
 geoflight::testing::lidar_scene::Scene bench_scene() {
-  geoflight::testing::lidar_scene::Scene s;
-  s.cylinders = {{3.0, 3.0, 0.7, 3.0}, {5.0, 5.5, 0.5, 7.0}, {8.0, 8.0, 0.2, 10.0}};
-  s.boxes = {{{-4.0, -3.0, -4.0}, {-2.0, 1.0, 0.0}}, {{6.0, -5.0, -2.5}, {9.0, -4.0, 0.0}},
-             {{-20.0, -20.0, -6.0}, {20.0, -19.5, 0.0}}, {{19.5, -20.0, -6.0}, {20.0, 20.0, 0.0}}};
-  s.ground = true;
+  geoflight::testing::lidar_scene::Scene s = geoflight::testing::lidar_scene::benchmark_scene();
+  s.boxes.push_back({{-20.0, -20.0, -6.0}, {20.0, -19.5, 0.0}});
+  s.boxes.push_back({{19.5, -20.0, -6.0}, {20.0, 20.0, 0.0}});
   return s;
 }
 

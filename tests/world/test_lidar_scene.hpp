@@ -86,6 +86,15 @@ inline world::TriangleMesh make_ground(double half_size_m) {
   return m;
 }
 
+/// The benchmarks' scene: three cylinders of different radii, two boxes and the ground.
+inline Scene benchmark_scene() {
+  Scene s;
+  s.cylinders = {{3.0, 3.0, 0.7, 3.0}, {5.0, 5.5, 0.5, 7.0}, {8.0, 8.0, 0.2, 10.0}};
+  s.boxes = {{{-4.0, -3.0, -4.0}, {-2.0, 1.0, 0.0}}, {{6.0, -5.0, -2.5}, {9.0, -4.0, 0.0}}};
+  s.ground = true;
+  return s;
+}
+
 inline std::vector<world::TriangleMesh> Scene::meshes() const {
   std::vector<world::TriangleMesh> out;
   for (const auto& b : boxes) out.push_back(make_box(b.min, b.max));
