@@ -369,7 +369,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     if (has_obstacles) {
       clearance = world.min_distance(xn.p, sc.vehicle_radius_m);
       min_clearance = std::min(min_clearance, clearance);
-      if (clearance <= 0.0 || world.inside(xn.p)) {
+      if (clearance <= 0.0) {  // signed: a centre inside an obstacle is already negative
         ++s.collisions;
         end_status = "collision";
         ++k;
