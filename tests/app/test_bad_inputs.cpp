@@ -9,8 +9,6 @@
 // costs about 60 runs; about 5 s in Release and 20 s under ASan for free_flight.yaml.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -33,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "process.hpp"
 #include "temp_dir.hpp"
 #include "geoflight/scenario/scenario.hpp"
 #include "geoflight/world/mesh_io.hpp"
@@ -43,11 +42,6 @@ namespace {
 
 constexpr int kMaxPerKind = 6;     // mutants of one kind per scenario file
 constexpr unsigned kHangSeconds = 60;  // a run longer than this is a hang (SIGALRM)
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 void write_file(const fs::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary | std::ios::trunc);
@@ -61,34 +55,14 @@ struct Mutant {
   bool must_reject = false;  ///< exit code 2 is the only right answer
 };
 
-struct Outcome {
-  bool exited = false;
-  int code = -1;    ///< exit code when exited
-  int signal = 0;   ///< terminating signal otherwise
+struct Outcome : ProcessOutcome {
   std::string err;  ///< stderr
 };
 
-/// Runs argv with stdout discarded and stderr captured; the child is killed by SIGALRM after
-/// kHangSeconds (alarm survives exec).
+/// Runs argv with stdout discarded and stderr captured, killed after kHangSeconds.
 Outcome run(const std::vector<std::string>& argv, const fs::path& err_file) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
   Outcome o;
-  const pid_t pid = fork();
-  if (pid < 0) return o;
-  if (pid == 0) {
-    if (!std::freopen("/dev/null", "w", stdout) || !std::freopen(err_file.c_str(), "w", stderr)) _exit(127);
-    alarm(kHangSeconds);
-    execv(args[0], args.data());
-    _exit(127);
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-  }
-  o.exited = WIFEXITED(status);
-  o.code = o.exited ? WEXITSTATUS(status) : -1;
-  o.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  static_cast<ProcessOutcome&>(o) = run_process(argv, kHangSeconds, "/dev/null", err_file);
   o.err = read_file(err_file);
   return o;
 }

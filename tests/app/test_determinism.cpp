@@ -5,8 +5,6 @@
 // so that the check bites even before data/ has one.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -16,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "process.hpp"
 #include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -46,40 +45,21 @@ estimator: {enabled: true, order: 2, cutoff_radps: 8, compensate: true}
 log: {rate_hz: 100}
 )";
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+/// uav_sim --scenario file --out dir --duration kDuration --quiet.
+ProcessOutcome fly(const fs::path& scenario, const fs::path& out) {
+  return run_process({GEOFLIGHT_UAV_SIM, "--scenario", scenario.string(), "--out", out.string(), "--duration",
+                      kDuration, "--quiet"},
+                     300);
 }
-
-/// uav_sim --scenario file --out dir --duration kDuration --quiet; returns its exit status.
-int fly(const fs::path& scenario, const fs::path& out) {
-  const std::vector<std::string> argv = {GEOFLIGHT_UAV_SIM, "--scenario", scenario.string(), "--out", out.string(),
-                                         "--duration", kDuration, "--quiet"};
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    alarm(300);  // a hang is a failure, not a stuck ctest
-    execv(args[0], args.data());
-    _exit(127);
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-  }
-  return status;
-}
-
 
 /// Flies `scenario` into two directories and compares the logs.
 void expect_identical_logs(const fs::path& scenario, const fs::path& tmp) {
   SCOPED_TRACE(scenario.string());
   const fs::path a = tmp / (scenario.stem().string() + "_a"), b = tmp / (scenario.stem().string() + "_b");
-  const int sa = fly(scenario, a), sb = fly(scenario, b);
-  ASSERT_TRUE(WIFEXITED(sa) && WIFEXITED(sb)) << "uav_sim did not exit normally";
-  ASSERT_LE(WEXITSTATUS(sa), 1) << "uav_sim rejected the scenario";
-  EXPECT_EQ(WEXITSTATUS(sa), WEXITSTATUS(sb)) << "the two runs ended differently";
+  const ProcessOutcome sa = fly(scenario, a), sb = fly(scenario, b);
+  ASSERT_TRUE(sa.exited && sb.exited) << "uav_sim did not exit normally";
+  ASSERT_LE(sa.code, 1) << "uav_sim rejected the scenario";
+  EXPECT_EQ(sa.code, sb.code) << "the two runs ended differently";
   const std::string la = read_file(a / "log.csv"), lb = read_file(b / "log.csv");
   ASSERT_FALSE(la.empty()) << "no log.csv";
   if (la == lb) return;
