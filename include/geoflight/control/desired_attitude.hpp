@@ -49,33 +49,37 @@ inline DesiredAttitude desired_attitude(const Eigen::Vector3d& F, const Eigen::V
   // and every product with x_c or y_c has two terms.
   const double F2 = F.squaredNorm();
   const double Cz = F.x() * s - F.y() * c;
-  Eigen::Vector3d C(-F.z() * s, F.z() * c, Cz);
-  double C2 = F.z() * F.z() + Cz * Cz;
-  Eigen::Vector3d xc_fallback;
-  out.heading_singular = C2 < kSingular * kSingular * F2;
-  if (out.heading_singular) {
-    xc_fallback = fallback_heading;
-    // A fallback parallel to z_b,d too: any axis orthogonal to it will do.
-    if (F.cross(xc_fallback).squaredNorm() < kSingular * kSingular * F2) xc_fallback = F.unitOrthogonal();
-    dpsi = ddpsi = 0.0;  // and the y_c terms drop out with them
-    C = F.cross(xc_fallback);
-    C2 = C.squaredNorm();
-  }
-  const double n = std::sqrt(F2), n_C = std::sqrt(C2);
-  const double inv_n = 1.0 / n, inv_n_C = 1.0 / n_C;
-  const Eigen::Vector3d b3 = F * inv_n;
-  const Eigen::Vector3d b2 = C * inv_n_C;
-  const Eigen::Vector3d b1 = b2.cross(b3);
+  double n = 0.0, inv_n = 0.0, n_C = 0.0, inv_n_C = 0.0;
+  Eigen::Vector3d b1, b2, b3;
+  // b3 = F_d / |F_d|, b2 = C / |C|, b1 = b2 x b3, for either heading's C = F_d x x_c.
+  auto frame = [&](const Eigen::Vector3d& C, double C2) {
+    n = std::sqrt(F2);
+    n_C = std::sqrt(C2);
+    inv_n = 1.0 / n;
+    inv_n_C = 1.0 / n_C;
+    b3 = F * inv_n;
+    b2 = C * inv_n_C;
+    b1 = b2.cross(b3);
+  };
   double S = 0.0, b3_xc = 0.0, b1_yc = 0.0, b2_yc = 0.0, b3_yc = 0.0;
+  const double C2 = F.z() * F.z() + Cz * Cz;
+  out.heading_singular = C2 < kSingular * kSingular * F2;
   if (!out.heading_singular) {
+    frame(Eigen::Vector3d(-F.z() * s, F.z() * c, Cz), C2);
     S = n_C * inv_n;  // b1 . x_c = |F_d x x_c| / |F_d|
     b3_xc = (F.x() * c + F.y() * s) * inv_n;
     b3_yc = -Cz * inv_n;
     b2_yc = F.z() * inv_n_C;  // C . y_c = F_z
     b1_yc = b1.y() * c - b1.x() * s;
   } else {
-    S = b1.dot(xc_fallback);
-    b3_xc = b3.dot(xc_fallback);
+    Eigen::Vector3d xc = fallback_heading;
+    // A fallback parallel to z_b,d too: any axis orthogonal to it will do.
+    if (F.cross(xc).squaredNorm() < kSingular * kSingular * F2) xc = F.unitOrthogonal();
+    dpsi = ddpsi = 0.0;  // and the y_c terms drop out with them
+    const Eigen::Vector3d C = F.cross(xc);
+    frame(C, C.squaredNorm());
+    S = b1.dot(xc);
+    b3_xc = b3.dot(xc);
   }
   out.R_d.col(0) = b1;
   out.R_d.col(1) = b2;
