@@ -53,10 +53,11 @@ inline DesiredAttitude desired_attitude(const Eigen::Vector3d& F, const Eigen::V
   Eigen::Vector3d b1, b2, b3;
   // b3 = F_d / |F_d|, b2 = C / |C|, b1 = b2 x b3, for either heading's C = F_d x x_c.
   auto frame = [&](const Eigen::Vector3d& C, double C2) {
+    // 1/|v| = |v| (1/|v|^2): the division runs beside the square root, not after it.
     n = std::sqrt(F2);
     n_C = std::sqrt(C2);
-    inv_n = 1.0 / n;
-    inv_n_C = 1.0 / n_C;
+    inv_n = n * (1.0 / F2);
+    inv_n_C = n_C * (1.0 / C2);
     b3 = F * inv_n;
     b2 = C * inv_n_C;
     b1 = b2.cross(b3);

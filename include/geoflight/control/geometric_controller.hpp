@@ -227,6 +227,8 @@ class GeometricController {
     last_.R_d = att.R_d;
     last_.omega_d = att.omega_d;
     last_.omega_dot_d = att.omega_dot_d;
+    omega_d_world_ = att.R_d * att.omega_d;
+    omega_dot_d_world_ = att.R_d * att.omega_dot_d;
   }
 
   const ControllerOutput& inner(const sim::RigidBodyState& x, bool state_valid) noexcept {
@@ -237,15 +239,17 @@ class GeometricController {
     }
     const Eigen::Matrix3d& R = x.R;
     const Eigen::Matrix3d& Rd = last_.R_d;
-    const Eigen::Matrix3d RtRd = R.transpose() * Rd;
-    // e_R = (R_d^T R - R^T R_d)^vee / 2 and R_d^T R = (R^T R_d)^T: one product, not two.
-    const Eigen::Vector3d e_R = -math::vee(RtRd);
-    const Eigen::Vector3d omega_d_body = RtRd * last_.omega_d;
+    // e_R = (R_d^T R - R^T R_d)^vee / 2 = R^T (sum_i d_i x r_i) / 2 for the columns d_i of R_d
+    // and r_i of R. Each R^T v is three independent dot products; R^T R_d as a matrix is not
+    // needed, since R_d omega_d and R_d omega_dot_d (world) come from the outer loop.
+    const auto r0 = R.col(0), r1 = R.col(1), r2 = R.col(2), d0 = Rd.col(0), d1 = Rd.col(1), d2 = Rd.col(2);
+    const Eigen::Vector3d e_R = 0.5 * Eigen::Vector3d(r1.dot(d2) - r2.dot(d1), r2.dot(d0) - r0.dot(d2), r0.dot(d1) - r1.dot(d0));
+    const Eigen::Vector3d omega_d_body = R.transpose() * omega_d_world_;
     const Eigen::Vector3d e_omega = x.omega - omega_d_body;
     const GeometricGains& k = params_.gains;
     // Eq. (13): -K_R e_R - K_omega e_omega + omega x J omega - J (S(omega) R^T R_d omega_d -
     // R^T R_d omega_dot_d).
-    const Eigen::Vector3d ff = x.omega.cross(omega_d_body) - RtRd * last_.omega_dot_d;
+    const Eigen::Vector3d ff = x.omega.cross(omega_d_body) - R.transpose() * omega_dot_d_world_;
     Eigen::Vector3d tau = -k.K_R.cwiseProduct(e_R) - k.K_omega.cwiseProduct(e_omega) + x.omega.cross(J_.times(x.omega)) -
                           J_.times(ff) - tau_e_hat_;
     double u_T = last_.F_d.dot(R.col(2));
@@ -277,6 +281,8 @@ class GeometricController {
       last_.R_d = math::project_to_so3(R_d);
       last_.omega_d = omega_d;
       last_.omega_dot_d = omega_dot_d;
+      omega_d_world_ = last_.R_d * omega_d;
+      omega_dot_d_world_ = last_.R_d * omega_dot_d;
       last_.F_d = u_T_N * last_.R_d.col(2);
     } else {
       outer_status_ |= kStatusNonfiniteReference;
@@ -338,6 +344,8 @@ class GeometricController {
   double tan_max_tilt_ = 1.0;
   Eigen::Vector3d kp_over_kv_ = Eigen::Vector3d::Ones();  ///< K_v^-1 K_p, for the approach-speed saturation
   ControllerOutput last_;
+  Eigen::Vector3d omega_d_world_ = Eigen::Vector3d::Zero();      ///< R_d omega_d
+  Eigen::Vector3d omega_dot_d_world_ = Eigen::Vector3d::Zero();  ///< R_d omega_dot_d
   trajectory::FlatReference last_ref_{};
   bool have_ref_ = false;
   double psi_ = 0.0;  ///< the heading whose cosine and sine heading_ holds
