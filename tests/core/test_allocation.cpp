@@ -112,6 +112,16 @@ TEST_P(AllocatorTest, NonFiniteDemandGivesFiniteSpeeds) {
     const AllocationResult r = alloc.allocate(d);
     EXPECT_TRUE(r.speed_radps.allFinite());
     EXPECT_TRUE((r.speed_radps.array() >= 0.0).all() && (r.speed_radps.array() <= 838.0).all());
+    EXPECT_TRUE(r.demand_nonfinite);
+  }
+  // Finite but absurd: the products overflow to +-Inf and their sums to NaN inside the inverse map.
+  const double big = std::numeric_limits<double>::max();
+  for (const Wrench& d : {Wrench{big, {big, -big, big}}, Wrench{-big, {big, big, -big}}, Wrench{1.0, {big, big, 0}}}) {
+    const AllocationResult r = alloc.allocate(d);
+    EXPECT_TRUE(r.speed_radps.allFinite());
+    EXPECT_TRUE((r.speed_radps.array() >= 0.0).all() && (r.speed_radps.array() <= 838.0).all());
+    EXPECT_FALSE(r.demand_nonfinite);
+    EXPECT_TRUE(r.saturated());
   }
 }
 

@@ -60,21 +60,13 @@ class Allocator {
   /// Wrench -> rotor speeds. Exact when feasible; otherwise thrust, then roll/pitch, then yaw.
   AllocationResult allocate(const Wrench& demand) const noexcept {
     AllocationResult out;
-    Wrench d = demand;
-    if (!math::all_finite(d.u_T_N, d.tau_Nm)) {  // rare: find which (if any: the sum may overflow)
-      auto replace = [&out](double& v) {
-        if (!std::isfinite(v)) {
-          v = 0.0;
-          out.demand_nonfinite = true;
-        }
-      };
-      replace(d.u_T_N);
-      for (int k = 0; k < 3; ++k) replace(d.tau_Nm(k));
-    }
-    RotorVector w2 = A_inv_ * Eigen::Vector4d(d.tau_Nm.x(), d.tau_Nm.y(), d.tau_Nm.z(), d.u_T_N);
-    bool feasible = true;
-    for (int i = 0; i < kRotors; ++i) feasible &= (w2(i) >= w2_min_(i)) & (w2(i) <= w2_max_(i));
-    if (feasible) {
+    // [tau; u_T], the order of A_inv_'s columns.
+    Eigen::Vector4d tau_u(demand.tau_Nm.x(), demand.tau_Nm.y(), demand.tau_Nm.z(), demand.u_T_N);
+    if (!std::isfinite(tau_u.sum())) out.demand_nonfinite = replace_nonfinite(tau_u);  // rare (or an overflowing sum)
+    const Wrench d{tau_u(3), tau_u.head<3>()};
+    RotorVector w2 = A_inv_ * tau_u;
+    // In range when min(w2 - w2_min, w2_max - w2) >= 0 for every rotor; a NaN fails the test.
+    if ((w2 - w2_min_).cwiseMin(w2_max_ - w2).minCoeff<Eigen::PropagateNaN>() >= 0.0) {
       // Feasible: exact, nothing lost (the common case; no forward map needed).
       out.speed_radps = w2.cwiseSqrt();
       out.achieved = d;
@@ -120,10 +112,23 @@ class Allocator {
 
  private:
   void mark_saturated(const RotorVector& w2, AllocationResult& out) const noexcept {
+    const RotorVector margin = (w2 - w2_sat_lo_).cwiseMin(w2_sat_hi_ - w2);  // <= 0: at a limit
     unsigned bits = 0;
-    for (int i = 0; i < kRotors; ++i)
-      bits |= static_cast<unsigned>((w2(i) <= w2_sat_lo_(i)) | (w2(i) >= w2_sat_hi_(i))) << i;
+    for (int i = 0; i < kRotors; ++i) bits |= static_cast<unsigned>(margin(i) <= 0.0) << i;
     out.saturated_rotors = static_cast<std::uint8_t>(bits);
+  }
+
+  /// Replaces each non-finite component by zero; true when there was one (false when only
+  /// their sum overflowed).
+  static bool replace_nonfinite(Eigen::Vector4d& v) noexcept {
+    bool any = false;
+    for (int k = 0; k < 4; ++k) {
+      if (!std::isfinite(v(k))) {
+        v(k) = 0.0;
+        any = true;
+      }
+    }
+    return any;
   }
 
   /// Largest s in [0, 1] such that some thrust u puts w2_min <= u c + s d <= w2_max (c =
