@@ -226,6 +226,98 @@ TEST(Controller, NonFiniteReferenceHoldsTheLastGoodOne) {
   EXPECT_LT((out.wrench.tau_Nm - w_good.tau_Nm).norm(), 1e-12);
 }
 
+TEST(Controller, NonFiniteReferenceMidPathHoldsPositionAndHeadingWithZeroRates) {
+  // The hold is at the last finite reference's position and heading; its velocity,
+  // acceleration, jerk, snap and yaw rates are not kept (they belong to a path no longer flown).
+  const model::QuadrotorParams v = model::ardrone();
+  control::GeometricController c(v, control::ControllerParams{}), twin(v, control::ControllerParams{});
+  sim::RigidBodyState x;
+  x.p = Eigen::Vector3d(0.2, -0.1, -2);
+  x.v = Eigen::Vector3d(0.5, 0.3, -0.1);
+  trajectory::FlatReference moving;
+  moving.p = Eigen::Vector3d(0.5, 0, -2);
+  moving.v = Eigen::Vector3d(1.0, 0.5, 0.0);
+  moving.a = Eigen::Vector3d(0.3, -0.2, 0.1);
+  moving.j = Eigen::Vector3d(0.1, 0.2, 0.3);
+  moving.s = Eigen::Vector3d(-0.1, 0.1, 0.2);
+  moving.yaw = 0.4;
+  moving.yaw_rate = 0.2;
+  moving.yaw_acc = 0.1;
+  trajectory::FlatReference hold;
+  hold.p = moving.p;
+  hold.yaw = moving.yaw;
+  c.update(x, moving);
+  twin.update(x, moving);
+  trajectory::FlatReference bad = moving;
+  bad.v.y() = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    const control::ControllerOutput& out = c.update(x, bad);
+    const control::ControllerOutput& expected = twin.update(x, hold);
+    EXPECT_TRUE(out.status & control::kStatusNonfiniteReference);
+    EXPECT_FALSE(expected.status & control::kStatusNonfiniteReference);
+    EXPECT_EQ(out.wrench.u_T_N, expected.wrench.u_T_N) << k;
+    EXPECT_EQ(out.wrench.tau_Nm, expected.wrench.tau_Nm) << k;
+    EXPECT_EQ(out.R_d, expected.R_d) << k;
+  }
+}
+
+TEST(Controller, StateCheckAcceptsNearRotationsAndRejectsSkewScaleAndReflection) {
+  // A state whose R is a rotation to 3e-5 (say from a quaternion with |q|^2 = 1 + 4e-6) is flown; one
+  // that is 1e-3 off SO(3) or a reflection is a corrupted state and holds the last command.
+  const model::QuadrotorParams v = model::ardrone();
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  trajectory::FlatReference ref;
+  ref.p = Eigen::Vector3d(0.3, -0.2, -1.5);
+  for (int i = 0; i < 2000; ++i) {
+    control::GeometricController c(v, control::ControllerParams{});
+    sim::RigidBodyState x;
+    x.p = Eigen::Vector3d(0, 0, -1.5);
+    x.R = math::exp_so3(Eigen::Vector3d(n(rng), n(rng), n(rng)) * 0.3);
+    Eigen::Matrix3d E;
+    for (int k = 0; k < 9; ++k) E(k / 3, k % 3) = n(rng);
+    E /= E.norm();
+    const int kind = i % 4;
+    if (kind == 0) x.R += 1e-6 * E;                                   // near: flown
+    if (kind == 1) x.R *= 1.0 + 4e-6;                                 // |q|^2 = 1 + 4e-6: flown
+    if (kind == 2) x.R += 2e-3 * E;                                   // corrupted
+    if (kind == 3) x.R.col(2) = -x.R.col(2);                          // reflection
+    const double err = math::orthogonality_error(x.R);
+    const control::ControllerOutput& out = c.update(x, ref);
+    if (kind < 2) {
+      ASSERT_LT(err, 3e-5) << i;
+      EXPECT_FALSE(out.status & control::kStatusNonfiniteState) << i;
+    } else {
+      ASSERT_TRUE(kind == 3 || err > 1e-3) << i;
+      EXPECT_TRUE(out.status & control::kStatusNonfiniteState) << i;
+    }
+  }
+}
+
+TEST(Controller, OverflowingFeedForwardKeepsTheAttitudeTargetWithoutIt) {
+  // A finite but absurd snap overflows omega_dot_d; R_d (from the finite, bounded F_d) is kept,
+  // its rates are dropped, and the status says the reference was unusable.
+  const model::QuadrotorParams v = model::ardrone();
+  control::GeometricController c(v, control::ControllerParams{});
+  sim::RigidBodyState x;
+  x.p = Eigen::Vector3d(0, 0, -2);
+  trajectory::FlatReference ref;
+  ref.p = Eigen::Vector3d(0.1, 0.1, -2);
+  ref.yaw = 0.3;
+  ref.s = Eigen::Vector3d(1e308, -1e308, 1e308);
+  trajectory::FlatReference sane = ref;
+  sane.s.setZero();
+  control::GeometricController twin(v, control::ControllerParams{});
+  const control::ControllerOutput& expected = twin.update(x, sane);  // R_d does not depend on the snap
+  const control::ControllerOutput& out = c.update(x, ref);
+  EXPECT_TRUE(out.status & control::kStatusNonfiniteReference);
+  EXPECT_EQ(out.R_d, expected.R_d);
+  EXPECT_LT(math::orthogonality_error(out.R_d), 1e-12);
+  EXPECT_EQ(out.omega_d, Eigen::Vector3d::Zero());
+  EXPECT_EQ(out.omega_dot_d, Eigen::Vector3d::Zero());
+  EXPECT_TRUE(std::isfinite(out.wrench.u_T_N) && out.wrench.tau_Nm.allFinite());
+}
+
 TEST(Controller, TorqueIsEquationThirteenForDiagonalAndFullInertia) {
   // tau = -K_R e_R - K_omega e_omega + omega x J omega - J (S(omega) R^T R_d omega_d -
   // R^T R_d omega_dot_d), written out here with full matrices, against the controller (which

@@ -27,6 +27,7 @@ struct DesiredAttitude {
   Eigen::Vector3d omega_d = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega_dot_d = Eigen::Vector3d::Zero();
   bool heading_singular = false;
+  bool finite = true;  ///< R_d, omega_d and omega_dot_d are all finite
 };
 
 /// The heading angle psi with its rates, and its cosine and sine (a caller whose psi rarely
@@ -102,6 +103,8 @@ inline DesiredAttitude desired_attitude(const Eigen::Vector3d& F, const Eigen::V
   const double dN = (dwx * b3_xc + wx * wy * S) + (dpsi * (2.0 * wx * b3_yc - wz * b1_yc) + ddpsi * b2_yc);
   const double dwz = (dN - wz * dS) * inv_S;
   out.omega_dot_d = Eigen::Vector3d(dwx, dwy, dwz);
+  // One sum of numbers still in registers: a NaN or an overflow anywhere shows in it.
+  out.finite = std::isfinite(((wx + wy) + (wz + dwx)) + ((dwy + dwz) + (b1 + b2 + b3).sum()));
   return out;
 }
 

@@ -218,12 +218,16 @@ class GeometricController {
     }
     heading_.rate_radps = ref.yaw_rate;
     heading_.acc_radps2 = ref.yaw_acc;
-    const DesiredAttitude att = desired_attitude(F, dF, ddF, heading_, last_.R_d.col(0));
-    if (att.heading_singular) outer_status_ |= kStatusHeadingSingular;
-    if (!math::all_finite(att.R_d, att.omega_d, att.omega_dot_d)) {
+    DesiredAttitude att = desired_attitude(F, dF, ddF, heading_, last_.R_d.col(0));
+    if (!att.finite) {
+      // Only the rates can overflow (from absurd F_d', F_d''): F_d is finite, points up and is
+      // at most thrust_max_N long, so R_d without its feed-forward is still a good target.
       outer_status_ |= kStatusNonfiniteReference;
-      return;
+      const Heading still{heading_.cos_psi, heading_.sin_psi, 0.0, 0.0};
+      att = desired_attitude(F, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), still, last_.R_d.col(0));
+      if (!att.finite) return;  // keep the last R_d (not reached with the guards above)
     }
+    if (att.heading_singular) outer_status_ |= kStatusHeadingSingular;
     last_.R_d = att.R_d;
     last_.omega_d = att.omega_d;
     last_.omega_dot_d = att.omega_dot_d;
@@ -304,35 +308,37 @@ class GeometricController {
   /// Finite, and R a rotation: anything else is a corrupted state, not a flight condition.
   static bool state_finite(const sim::RigidBodyState& x) noexcept {
     if (!math::all_finite(((x.p + x.v) + (x.R.col(0) + x.R.col(1))) + (x.R.col(2) + x.omega))) return false;
-    // ||R^T R - I||_F^2 from the six distinct column products, and det R = c2 . (c0 x c1).
+    // R is a rotation when c0 and c1 are orthonormal and c2 = c0 x c1 (which also rules out a
+    // reflection). The squared residuals sum to at most ~1/17 of ||R^T R - I||_F^2 near SO(3), so
+    // below 1e-8 ||R^T R - I||_F < 4e-4; this is cheaper than the six Gram products.
     const auto c0 = x.R.col(0), c1 = x.R.col(1), c2 = x.R.col(2);
-    const double d0 = c0.squaredNorm() - 1.0, d1 = c1.squaredNorm() - 1.0, d2 = c2.squaredNorm() - 1.0;
-    const double o01 = c0.dot(c1), o02 = c0.dot(c2), o12 = c1.dot(c2);
-    const double e2 = (d0 * d0 + d1 * d1) + (d2 * d2 + 2.0 * ((o01 * o01 + o02 * o02) + o12 * o12));
-    return e2 < 1e-6 && c2.dot(c0.cross(c1)) > 0.0;
+    const double d0 = c0.squaredNorm() - 1.0, d1 = c1.squaredNorm() - 1.0, o01 = c0.dot(c1);
+    const double e2 = (d0 * d0 + d1 * d1) + (2.0 * o01 * o01 + (c0.cross(c1) - c2).squaredNorm());
+    return e2 < 1e-8;
   }
 
   static bool reference_finite(const trajectory::FlatReference& r) noexcept {
     return math::all_finite(((r.p + r.v) + (r.a + r.j)) + (r.s + Eigen::Vector3d(r.yaw, r.yaw_rate, r.yaw_acc)));
   }
 
-  /// The reference to use this cycle: the given one when finite, else the last finite one
-  /// (or, before any, a hold at the current position and heading).
+  /// The reference to use this cycle: the given one when finite, else a position hold at the
+  /// last finite reference position and heading (or, before any, at the current ones). A hold,
+  /// not the last reference itself: its velocity and acceleration no longer belong to any path.
   const trajectory::FlatReference& checked_reference(const sim::RigidBodyState& x,
                                                      const trajectory::FlatReference& ref) noexcept {
     if (reference_finite(ref)) {
-      last_ref_ = ref;
-      have_ref_ = true;
+      hold_.p = ref.p;
+      hold_.yaw = ref.yaw;
+      have_hold_ = true;
       return ref;
     }
     outer_status_ |= kStatusNonfiniteReference;
-    if (!have_ref_) {
-      last_ref_ = trajectory::FlatReference{};
-      last_ref_.p = x.p;
-      last_ref_.yaw = math::yaw_of(x.R);
-      have_ref_ = true;
+    if (!have_hold_) {
+      hold_.p = x.p;
+      hold_.yaw = math::yaw_of(x.R);
+      have_hold_ = true;
     }
-    return last_ref_;
+    return hold_;
   }
 
   ControllerParams params_;
@@ -346,8 +352,8 @@ class GeometricController {
   ControllerOutput last_;
   Eigen::Vector3d omega_d_world_ = Eigen::Vector3d::Zero();      ///< R_d omega_d
   Eigen::Vector3d omega_dot_d_world_ = Eigen::Vector3d::Zero();  ///< R_d omega_dot_d
-  trajectory::FlatReference last_ref_{};
-  bool have_ref_ = false;
+  trajectory::FlatReference hold_{};  ///< only p and yaw are ever set: the rest stays zero
+  bool have_hold_ = false;
   double psi_ = 0.0;  ///< the heading whose cosine and sine heading_ holds
   Heading heading_{};
   std::uint32_t outer_status_ = kStatusOk;
