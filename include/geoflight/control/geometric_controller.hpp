@@ -228,11 +228,18 @@ class GeometricController {
       if (!att.finite) return;  // keep the last R_d (not reached with the guards above)
     }
     if (att.heading_singular) outer_status_ |= kStatusHeadingSingular;
-    last_.R_d = att.R_d;
-    last_.omega_d = att.omega_d;
-    last_.omega_dot_d = att.omega_dot_d;
-    omega_d_world_ = att.R_d * att.omega_d;
-    omega_dot_d_world_ = att.R_d * att.omega_dot_d;
+    set_attitude_target(att.R_d, att.omega_d, att.omega_dot_d);
+  }
+
+  /// The inner loop's target: R_d with its rates (R_d frame), and the rates in the world
+  /// frame, which is how the inner loop reads them.
+  void set_attitude_target(const Eigen::Matrix3d& R_d, const Eigen::Vector3d& omega_d,
+                           const Eigen::Vector3d& omega_dot_d) noexcept {
+    last_.R_d = R_d;
+    last_.omega_d = omega_d;
+    last_.omega_dot_d = omega_dot_d;
+    omega_d_world_ = R_d * omega_d;
+    omega_dot_d_world_ = R_d * omega_dot_d;
   }
 
   const ControllerOutput& inner(const sim::RigidBodyState& x, bool state_valid) noexcept {
@@ -283,11 +290,7 @@ class GeometricController {
                                           double u_T_N) noexcept {
     outer_status_ = kStatusOk;
     if (R_d.allFinite() && omega_d.allFinite() && omega_dot_d.allFinite() && std::isfinite(u_T_N)) {
-      last_.R_d = math::project_to_so3(R_d);
-      last_.omega_d = omega_d;
-      last_.omega_dot_d = omega_dot_d;
-      omega_d_world_ = last_.R_d * omega_d;
-      omega_dot_d_world_ = last_.R_d * omega_dot_d;
+      set_attitude_target(math::project_to_so3(R_d), omega_d, omega_dot_d);
       last_.F_d = u_T_N * last_.R_d.col(2);
     } else {
       outer_status_ |= kStatusNonfiniteReference;
@@ -352,8 +355,8 @@ class GeometricController {
   double tan_max_tilt_ = 1.0;
   Eigen::Vector3d kp_over_kv_ = Eigen::Vector3d::Ones();  ///< K_v^-1 K_p, for the approach-speed saturation
   ControllerOutput last_;
-  Eigen::Vector3d omega_d_world_ = Eigen::Vector3d::Zero();      ///< R_d omega_d
-  Eigen::Vector3d omega_dot_d_world_ = Eigen::Vector3d::Zero();  ///< R_d omega_dot_d
+  Eigen::Vector3d omega_d_world_ = Eigen::Vector3d::Zero();      ///< R_d omega_d, set with last_.R_d
+  Eigen::Vector3d omega_dot_d_world_ = Eigen::Vector3d::Zero();  ///< R_d omega_dot_d, likewise
   trajectory::FlatReference hold_{};  ///< only p and yaw are ever set: the rest stays zero
   bool have_hold_ = false;
   double psi_ = 0.0;  ///< the heading whose cosine and sine heading_ holds

@@ -62,11 +62,11 @@ class Allocator {
     AllocationResult out;
     // [tau; u_T], the order of A_inv_'s columns.
     Eigen::Vector4d tau_u(demand.tau_Nm.x(), demand.tau_Nm.y(), demand.tau_Nm.z(), demand.u_T_N);
-    if (!std::isfinite(tau_u.sum())) out.demand_nonfinite = replace_nonfinite(tau_u);  // rare (or an overflowing sum)
+    if (!math::all_finite(tau_u)) out.demand_nonfinite = replace_nonfinite(tau_u);  // rare (or an overflowing sum)
     const Wrench d{tau_u(3), tau_u.head<3>()};
     RotorVector w2 = A_inv_ * tau_u;
     // In range when min(w2 - w2_min, w2_max - w2) >= 0 for every rotor; a NaN fails the test.
-    if ((w2 - w2_min_).cwiseMin(w2_max_ - w2).minCoeff<Eigen::PropagateNaN>() >= 0.0) {
+    if (headroom(w2, w2_min_, w2_max_).minCoeff<Eigen::PropagateNaN>() >= 0.0) {
       // Feasible: exact, nothing lost (the common case; no forward map needed).
       out.speed_radps = w2.cwiseSqrt();
       out.achieved = d;
@@ -112,10 +112,15 @@ class Allocator {
 
  private:
   void mark_saturated(const RotorVector& w2, AllocationResult& out) const noexcept {
-    const RotorVector margin = (w2 - w2_sat_lo_).cwiseMin(w2_sat_hi_ - w2);  // <= 0: at a limit
+    const RotorVector margin = headroom(w2, w2_sat_lo_, w2_sat_hi_);  // <= 0: at a limit
     unsigned bits = 0;
     for (int i = 0; i < kRotors; ++i) bits |= static_cast<unsigned>(margin(i) <= 0.0) << i;
     out.saturated_rotors = static_cast<std::uint8_t>(bits);
+  }
+
+  /// Distance of each w2 inside [lo, hi]: negative outside, NaN for a NaN w2.
+  static RotorVector headroom(const RotorVector& w2, const RotorVector& lo, const RotorVector& hi) noexcept {
+    return (w2 - lo).cwiseMin(hi - w2);
   }
 
   /// Replaces each non-finite component by zero; true when there was one (false when only
