@@ -31,6 +31,19 @@ using scenario::MissionKind;
 
 int steps_per(double rate_hz, double dt_s) { return std::max(1, static_cast<int>(std::lround(1.0 / (rate_hz * dt_s)))); }
 
+/// Where step k stands in a task run every n steps, i.e. k % n, counted rather than divided:
+/// the loop's 64-bit divisions were a few per cent of a free_flight run.
+class StepPhase {
+ public:
+  explicit StepPhase(long long n) : n_(n) {}
+  bool first() const noexcept { return phase_ == 0; }     ///< k % n == 0
+  bool last() const noexcept { return phase_ == n_ - 1; }  ///< (k + 1) % n == 0
+  void advance() noexcept { phase_ = phase_ + 1 == n_ ? 0 : phase_ + 1; }
+
+ private:
+  long long n_, phase_ = 0;
+};
+
 std::vector<std::string> log_columns(bool estimator, bool apf) {
   std::vector<std::string> c = {"t_s",      "p_x_m",     "p_y_m",     "p_z_m",     "v_x_mps",   "v_y_mps",
                                 "v_z_mps",  "q_w",       "q_x",       "q_y",       "q_z",       "w_x_radps",
@@ -245,8 +258,11 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
 
   const long long progress_every = std::max<long long>(1, n_steps / 100);
   const double goal_tolerance_sq = sc.mission.goal_tolerance_m * sc.mission.goal_tolerance_m;
+  StepPhase planner_phase(planner_every), inner_phase(inner_every), outer_phase(outer_every), log_phase(log_every),
+      progress_phase(progress_every);
   long long k = 0;
-  for (; k < n_steps; ++k) {
+  for (; k < n_steps; ++k, planner_phase.advance(), inner_phase.advance(), outer_phase.advance(), log_phase.advance(),
+                      progress_phase.advance()) {
     const double t = k * dt;
     while (rotor_faults_applied < rotor_faults.size() && rotor_faults[rotor_faults_applied].start_s <= t) {
       const scenario::RotorFault& f = rotor_faults[rotor_faults_applied++];
@@ -266,7 +282,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     // 1. Reference.
     if (plan.trajectory) {
       ref = plan.trajectory->evaluate(t);
-    } else if (k % planner_every == 0) {
+    } else if (planner_phase.first()) {
       const double dt_plan = planner_every * dt;
       const Eigen::Vector3d q = plan.dynamic->state().p_d;
       const auto p0 = Clock::now();
@@ -313,12 +329,12 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     }
 
     // 2. Controller and allocation at their rates.
-    if (k % inner_every == 0) {
+    if (inner_phase.first()) {
       // The clock is read on one cycle in 16: enough for the mean, cheap for the loop.
       const bool timed = (control_cycles & 15) == 0;
       const auto c0 = timed ? Clock::now() : Clock::time_point{};
       const control::ControllerOutput& out =
-          k % outer_every == 0 ? ctrl.update(x, ref) : ctrl.update_inner(x);
+          outer_phase.first() ? ctrl.update(x, ref) : ctrl.update_inner(x);
       cmd = alloc.allocate(out.wrench);
       if (timed) {
         control_time_s += std::chrono::duration<double>(Clock::now() - c0).count();
@@ -341,7 +357,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       estimator->reset(xn.v, xn.omega, xn.R);
       mass->reset();
       ctrl.set_compensation(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
-    } else if (estimator && (k + 1) % inner_every == 0) {
+    } else if (estimator && inner_phase.last()) {
       estimation::WrenchEstimatorInput in;
       in.velocity_world_mps = xn.v;
       in.omega_body_radps = xn.omega;
@@ -394,7 +410,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     min_attitude_cos = std::min(min_attitude_cos, 0.5 * (ctrl.output().R_d.cwiseProduct(xn.R).sum() - 1.0));  // tr(R_d^T R)
 
     // 6. Log.
-    if ((k + 1) % log_every == 0) {
+    if (log_phase.last()) {
       const control::ControllerOutput& o = ctrl.output();
       const Eigen::Quaterniond q(xn.R);
       std::size_t i = 0;
@@ -432,7 +448,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       }
       result.log.row(row.data(), i);
     }
-    if (options.progress && k % progress_every == 0) options.progress(static_cast<double>(k) / n_steps);
+    if (options.progress && progress_phase.first()) options.progress(static_cast<double>(k) / n_steps);
   }
 
   // ---- summary ----
