@@ -125,6 +125,48 @@ TEST_P(AllocatorTest, NonFiniteDemandGivesFiniteSpeeds) {
   }
 }
 
+TEST_P(AllocatorTest, OneNonFiniteComponentIsDroppedAndTheRestAllocatedExactly) {
+  const QuadrotorParams p = GetParam() ? ardrone() : plus_layout();
+  const Allocator alloc(p);
+  const Wrench hover = alloc.wrench_from_speeds(RotorVector(600.0, 610.0, 620.0, 630.0));
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()}) {
+    for (int k = 0; k < 4; ++k) {
+      Eigen::Vector4d u_tau(hover.u_T_N, hover.tau_Nm.x(), hover.tau_Nm.y(), hover.tau_Nm.z());
+      Eigen::Vector4d expected = u_tau;
+      u_tau(k) = bad;
+      expected(k) = 0.0;
+      const AllocationResult r = alloc.allocate(Wrench{u_tau(0), u_tau.tail<3>()});
+      EXPECT_TRUE(r.demand_nonfinite) << k;
+      EXPECT_TRUE(r.speed_radps.allFinite()) << k;
+      if (k == 0) continue;  // no thrust at all cannot carry the torques
+      // Without the bad component the hover demand is feasible: the rest is met exactly.
+      EXPECT_FALSE(r.saturated()) << k;
+      EXPECT_NEAR(r.achieved.u_T_N, expected(0), 1e-12) << k;
+      EXPECT_LT((r.achieved.tau_Nm - expected.tail<3>()).norm(), 1e-14) << k;
+    }
+  }
+}
+
+TEST_P(AllocatorTest, RotorsAtTheirLimitsAreMarked) {
+  const QuadrotorParams p = GetParam() ? ardrone() : plus_layout();
+  const Allocator alloc(p);
+  const double lo = p.rotors[0].speed_min_radps, hi = p.rotors[0].speed_max_radps;
+  for (unsigned mask = 0; mask < 16; ++mask) {
+    RotorVector speeds(500.0, 520.0, 540.0, 560.0);
+    unsigned expected = 0;
+    for (int i = 0; i < 4; ++i) {
+      if (mask & (1u << i)) {
+        speeds(i) = (i % 2 == 0) ? lo : hi;
+        expected |= 1u << i;
+      }
+    }
+    const AllocationResult r = alloc.allocate(alloc.wrench_from_speeds(speeds));
+    EXPECT_EQ(r.saturated_rotors, expected) << mask;
+    EXPECT_LT((r.speed_radps.cwiseAbs2() - speeds.cwiseAbs2()).norm(), 1e-9 * hi * hi) << mask;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Layouts, AllocatorTest, ::testing::Values(true, false));
 
 TEST(Vehicle, ValidationRejectsBadParameters) {

@@ -36,14 +36,21 @@ class Allocator {
   explicit Allocator(const QuadrotorParams& p) {
     p.validate();
     A_ = allocation_matrix(p);
-    A_inv_ = A_.inverse();
+    const Eigen::Matrix4d A_inv = A_.inverse();  // columns tau_x, tau_y, tau_z, u_T
+    inverse_ << A_inv.col(3), A_inv.leftCols<3>();
     for (int i = 0; i < kRotors; ++i) {
       w2_min_(i) = p.rotors[i].speed_min_radps * p.rotors[i].speed_min_radps;
       w2_max_(i) = p.rotors[i].speed_max_radps * p.rotors[i].speed_max_radps;
     }
-    w2_sat_lo_ = w2_min_ * (1.0 + 1e-12);  // "at the limit", allowing for round-off
-    w2_sat_hi_ = w2_max_ * (1.0 - 1e-12);
-    per_newton_ = A_inv_.col(3);
+    // The inverse map's round-off scales with w2_max (a tolerance relative to w2_min would be
+    // none at all for rotors that may stop). A demand within it of a limit is feasible (the
+    // wrench of speeds at their limits must map back to them), and such a rotor is "at the limit".
+    const RotorVector tol = 1e-9 * w2_max_;
+    w2_ok_lo_ = w2_min_ - tol;
+    w2_ok_hi_ = w2_max_ + tol;
+    w2_sat_lo_ = w2_min_ + tol;
+    w2_sat_hi_ = w2_max_ - tol;
+    per_newton_ = inverse_.col(0);
     if (!(per_newton_.array() > 0.0).all())
       throw std::invalid_argument("vehicle: every rotor must carry a share of a pure thrust demand");
     // Thrust range reachable with zero torque: every rotor's w^2 = u_T * per_newton_ in range.
@@ -59,22 +66,48 @@ class Allocator {
 
   /// Wrench -> rotor speeds. Exact when feasible; otherwise thrust, then roll/pitch, then yaw.
   AllocationResult allocate(const Wrench& demand) const noexcept {
+    // The demand in the Wrench's own order [u_T; tau], so that it is read as the four numbers
+    // the controller has just stored (a packet load across them cannot be store-forwarded).
+    const Eigen::Vector4d u_tau(demand.u_T_N, demand.tau_Nm.x(), demand.tau_Nm.y(), demand.tau_Nm.z());
+    const RotorVector w2 = inverse_ * u_tau;
+    // Feasible when every rotor is in range. A comparison with a NaN is false, and a NaN or an
+    // Inf in the demand makes every w2 NaN or infinite (Inf * 0 is NaN): such demands fail here.
+    if (all_nonnegative(headroom(w2, w2_ok_lo_, w2_ok_hi_))) {
+      // Exact, nothing lost: the common case, with no forward map.
+      AllocationResult out{w2.cwiseMax(w2_min_).cwiseMin(w2_max_).cwiseSqrt(), demand, Wrench{}, 0};
+      if (!all_positive(headroom(w2, w2_sat_lo_, w2_sat_hi_))) mark_saturated(w2, out);
+      return out;
+    }
+    return allocate_limited(demand);
+  }
+
+  /// Eq. (4) forward: rotor speeds -> wrench.
+  Wrench wrench_from_speeds(const RotorVector& w) const noexcept {
+    const Eigen::Vector4d y = A_ * w.cwiseAbs2();
+    return Wrench{y(3), y.head<3>()};
+  }
+
+  const Eigen::Matrix4d& matrix() const noexcept { return A_; }
+  double thrust_min_N() const noexcept { return thrust_min_N_; }
+  double thrust_max_N() const noexcept { return thrust_max_N_; }
+
+ private:
+  /// The rest of allocate(): a non-finite or an infeasible demand. Out of line, so that the
+  /// common path above is not compiled around this one's registers and spills (-11 ns a step).
+  [[gnu::noinline]] AllocationResult allocate_limited(const Wrench& demand) const noexcept {
     AllocationResult out;
-    // [tau; u_T], the order of A_inv_'s columns.
-    Eigen::Vector4d tau_u(demand.tau_Nm.x(), demand.tau_Nm.y(), demand.tau_Nm.z(), demand.u_T_N);
-    if (!math::all_finite(tau_u)) out.demand_nonfinite = replace_nonfinite(tau_u);  // rare (or an overflowing sum)
-    const Wrench d{tau_u(3), tau_u.head<3>()};
-    RotorVector w2 = A_inv_ * tau_u;
-    // In range when min(w2 - w2_min, w2_max - w2) >= 0 for every rotor; a NaN fails the test.
-    if (headroom(w2, w2_min_, w2_max_).minCoeff<Eigen::PropagateNaN>() >= 0.0) {
-      // Feasible: exact, nothing lost (the common case; no forward map needed).
-      out.speed_radps = w2.cwiseSqrt();
+    Eigen::Vector4d u_tau(demand.u_T_N, demand.tau_Nm.x(), demand.tau_Nm.y(), demand.tau_Nm.z());
+    if (!math::all_finite(u_tau)) out.demand_nonfinite = replace_nonfinite(u_tau);  // (or an overflowing sum)
+    const Wrench d{u_tau(0), u_tau.tail<3>()};
+    RotorVector w2 = inverse_ * u_tau;
+    if (all_nonnegative(headroom(w2, w2_ok_lo_, w2_ok_hi_))) {  // feasible once the non-finite part is dropped
+      out.speed_radps = w2.cwiseMax(w2_min_).cwiseMin(w2_max_).cwiseSqrt();
       out.achieved = d;
       mark_saturated(w2, out);
       return out;
     }
-    const RotorVector d_rp = A_inv_.col(0) * d.tau_Nm.x() + A_inv_.col(1) * d.tau_Nm.y();
-    const RotorVector d_y = A_inv_.col(2) * d.tau_Nm.z();
+    const RotorVector d_rp = inverse_.col(1) * d.tau_Nm.x() + inverse_.col(2) * d.tau_Nm.y();
+    const RotorVector d_y = inverse_.col(3) * d.tau_Nm.z();
     // 1. Roll/pitch: the largest fraction s for which some total thrust keeps every rotor in range.
     double u_lo = 0.0, u_hi = 0.0;
     const double s = roll_pitch_fraction(d_rp, u_lo, u_hi);
@@ -100,22 +133,18 @@ class Allocator {
     return out;
   }
 
-  /// Eq. (4) forward: rotor speeds -> wrench.
-  Wrench wrench_from_speeds(const RotorVector& w) const noexcept {
-    const Eigen::Vector4d y = A_ * w.cwiseAbs2();
-    return Wrench{y(3), y.head<3>()};
-  }
-
-  const Eigen::Matrix4d& matrix() const noexcept { return A_; }
-  double thrust_min_N() const noexcept { return thrust_min_N_; }
-  double thrust_max_N() const noexcept { return thrust_max_N_; }
-
- private:
   void mark_saturated(const RotorVector& w2, AllocationResult& out) const noexcept {
     const RotorVector margin = headroom(w2, w2_sat_lo_, w2_sat_hi_);  // <= 0: at a limit
     unsigned bits = 0;
     for (int i = 0; i < kRotors; ++i) bits |= static_cast<unsigned>(margin(i) <= 0.0) << i;
     out.saturated_rotors = static_cast<std::uint8_t>(bits);
+  }
+
+  static bool all_nonnegative(const RotorVector& v) noexcept {
+    return (v(0) >= 0.0) & (v(1) >= 0.0) & (v(2) >= 0.0) & (v(3) >= 0.0);  // no early exits
+  }
+  static bool all_positive(const RotorVector& v) noexcept {
+    return (v(0) > 0.0) & (v(1) > 0.0) & (v(2) > 0.0) & (v(3) > 0.0);
   }
 
   /// Distance of each w2 inside [lo, hi]: negative outside, NaN for a NaN w2.
@@ -170,9 +199,11 @@ class Allocator {
     return std::max(s, 0.0);
   }
 
-  Eigen::Matrix4d A_, A_inv_;
+  Eigen::Matrix4d A_;
+  Eigen::Matrix4d inverse_;  ///< A^-1 with its columns in the Wrench's order u_T, tau_x, tau_y, tau_z
   RotorVector w2_min_, w2_max_, per_newton_;
-  RotorVector w2_sat_lo_, w2_sat_hi_;
+  RotorVector w2_ok_lo_, w2_ok_hi_;    ///< feasible within these, allowing for round-off
+  RotorVector w2_sat_lo_, w2_sat_hi_;  ///< outside these, a rotor is at its limit
   double thrust_min_N_ = 0.0, thrust_max_N_ = 0.0;
 };
 
