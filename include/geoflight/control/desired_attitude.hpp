@@ -37,75 +37,88 @@ struct Heading {
   double rate_radps = 0.0, acc_radps2 = 0.0;
 };
 
-inline DesiredAttitude desired_attitude(const Eigen::Vector3d& F, const Eigen::Vector3d& dF,
-                                        const Eigen::Vector3d& ddF, const Heading& heading,
-                                        const Eigen::Vector3d& fallback_heading) noexcept {
-  constexpr double kSingular = 1e-6;  // |z_b,d x x_c| below this: heading undefined
-  DesiredAttitude out;
-  const double c = heading.cos_psi, s = heading.sin_psi;
-  double dpsi = heading.rate_radps, ddpsi = heading.acc_radps2;
-  // y_b,d is the direction of F_d x x_c: normalising that (rather than z_b,d x x_c) lets the
-  // two square roots and divisions run side by side instead of one after the other. With
-  // x_c = [c, s, 0] and y_c = [-s, c, 0] horizontal, F_d x x_c = [-F_z s, F_z c, F_x s - F_y c]
-  // and every product with x_c or y_c has two terms.
-  const double F2 = F.squaredNorm();
-  const double Cz = F.x() * s - F.y() * c;
-  double n = 0.0, inv_n = 0.0, n_C = 0.0, inv_n_C = 0.0;
-  Eigen::Vector3d b1, b2, b3;
-  // b3 = F_d / |F_d|, b2 = C / |C|, b1 = b2 x b3, for either heading's C = F_d x x_c.
-  auto frame = [&](const Eigen::Vector3d& C, double C2) {
-    // 1/|v| = |v| (1/|v|^2): the division runs beside the square root, not after it.
-    n = std::sqrt(F2);
-    n_C = std::sqrt(C2);
-    inv_n = n * (1.0 / F2);
-    inv_n_C = n_C * (1.0 / C2);
-    b3 = F * inv_n;
-    b2 = C * inv_n_C;
-    b1 = b2.cross(b3);
-  };
-  double S = 0.0, b3_xc = 0.0, b1_yc = 0.0, b2_yc = 0.0, b3_yc = 0.0;
-  const double C2 = F.z() * F.z() + Cz * Cz;
-  out.heading_singular = C2 < kSingular * kSingular * F2;
-  if (!out.heading_singular) {
-    frame(Eigen::Vector3d(-F.z() * s, F.z() * c, Cz), C2);
-    S = n_C * inv_n;  // b1 . x_c = |F_d x x_c| / |F_d|
-    b3_xc = (F.x() * c + F.y() * s) * inv_n;
-    b3_yc = -Cz * inv_n;
-    b2_yc = F.z() * inv_n_C;  // C . y_c = F_z
-    b1_yc = b1.y() * c - b1.x() * s;
-  } else {
-    Eigen::Vector3d xc = fallback_heading;
-    // A fallback parallel to z_b,d too: any axis orthogonal to it will do.
-    if (F.cross(xc).squaredNorm() < kSingular * kSingular * F2) xc = F.unitOrthogonal();
-    dpsi = ddpsi = 0.0;  // and the y_c terms drop out with them
-    const Eigen::Vector3d C = F.cross(xc);
-    frame(C, C.squaredNorm());
-    S = b1.dot(xc);
-    b3_xc = b3.dot(xc);
-  }
-  out.R_d.col(0) = b1;
-  out.R_d.col(1) = b2;
-  out.R_d.col(2) = b3;
+namespace detail {
 
-  const double inv_S = n * inv_n_C;  // S = |F_d x x_c| / |F_d|
-  const double dn = b3.dot(dF);
-  const double wx = -b2.dot(dF) * inv_n;
-  const double wy = b1.dot(dF) * inv_n;
+constexpr double kSingularHeading = 1e-6;  ///< |z_b,d x x_c| below this: heading undefined
+
+/// R_d and its rates from the unnormalised columns F_d, C = F_d x x_c and B = C x F_d
+/// (b3 = F_d / |F_d|, b2 = C / |C|, b1 = B / (|C| |F_d|) since C is orthogonal to F_d): every
+/// product with them runs while the square roots and divisions are in flight, and the norms
+/// scale the results last. x_c and y_c enter only through the given products with them.
+inline DesiredAttitude from_unnormalised(const Eigen::Vector3d& F, double F2, const Eigen::Vector3d& C, double C2,
+                                         double F_xc, double F_yc, double C_yc, const Eigen::Vector3d& y_c,
+                                         const Eigen::Vector3d& dF, const Eigen::Vector3d& ddF, double dpsi,
+                                         double ddpsi) noexcept {
+  DesiredAttitude out;
+  const Eigen::Vector3d B = C.cross(F);
+  const double F_dF = F.dot(dF), C_dF = C.dot(dF), B_dF = B.dot(dF), C_ddF = C.dot(ddF), B_ddF = B.dot(ddF);
+  const double B_yc = B.dot(y_c);
+  // 1/|v| = |v| (1/|v|^2): each division runs beside its square root, not after it.
+  const double n = std::sqrt(F2), n_C = std::sqrt(C2);
+  const double k3 = n * (1.0 / F2), k2 = n_C * (1.0 / C2);  // 1/|F_d|, 1/|C|
+  const double k1 = k2 * k3;                                // 1/|B|
+  out.R_d.col(0) = B * k1;
+  out.R_d.col(1) = C * k2;
+  out.R_d.col(2) = F * k3;
+  const double S = n_C * k3;  // b1 . x_c = |F_d x x_c| / |F_d|
+  const double inv_S = n * k2;
+  const double b3_xc = F_xc * k3, b3_yc = F_yc * k3, b2_yc = C_yc * k2, b1_yc = B_yc * k1;
+
+  const double dn = F_dF * k3;
+  const double wx = -C_dF * k1;
+  const double wy = B_dF * (k1 * k3);
   const double wz = (wx * b3_xc + dpsi * b2_yc) * inv_S;
   out.omega_d = Eigen::Vector3d(wx, wy, wz);
 
   // w_x' = -b2'.b3' - b2.b3'' with b2'.b3' = -w_z w_y; likewise w_y' = b1'.b3' + b1.b3''.
-  const double dwx = wy * wz - (b2.dot(ddF) + 2.0 * dn * wx) * inv_n;
-  const double dwy = -wx * wz + (b1.dot(ddF) - 2.0 * dn * wy) * inv_n;
+  const double dwx = wy * wz - (C_ddF * k2 + 2.0 * dn * wx) * k3;
+  const double dwy = -wx * wz + (B_ddF * k1 - 2.0 * dn * wy) * k3;
   // (w_z S)' = w_x' b3.x_c + w_x (b3'.x_c + psi' b3.y_c) + psi' b2'.y_c + psi'' b2.y_c, with
   // b3'.x_c = w_y S, and S' = b1'.x_c + psi' b1.y_c = -w_y b3.x_c + psi' b1.y_c.
   const double dS = -wy * b3_xc + dpsi * b1_yc;
   const double dN = (dwx * b3_xc + wx * wy * S) + (dpsi * (2.0 * wx * b3_yc - wz * b1_yc) + ddpsi * b2_yc);
   const double dwz = (dN - wz * dS) * inv_S;
   out.omega_dot_d = Eigen::Vector3d(dwx, dwy, dwz);
-  // One sum of numbers still in registers: a NaN or an overflow anywhere shows in it.
-  out.finite = std::isfinite(((wx + wy) + (wz + dwx)) + ((dwy + dwz) + (b1 + b2 + b3).sum()));
+  // One sum of numbers still in registers: a NaN or an overflow anywhere shows in it. The
+  // columns need no term of their own: a non-finite F_d, C or B makes its product with F_d'
+  // (Inf * 0 is NaN), and so a rate, non-finite, and finite ones times finite k's are finite.
+  out.finite = std::isfinite(((wx + wy) + (wz + dwx)) + ((dwy + dwz) + (k1 + k2 + k3)));
   return out;
+}
+
+/// desired_attitude() when x_c is (nearly) parallel to z_b,d: the fallback heading, with the
+/// heading rates taken as zero. Out of line, so that the common case is compiled on its own
+/// (with both in one function, g++ spilled the common case's registers).
+[[gnu::noinline]] inline DesiredAttitude singular_heading(const Eigen::Vector3d& F, const Eigen::Vector3d& dF,
+                                                          const Eigen::Vector3d& ddF, double F2,
+                                                          const Eigen::Vector3d& fallback_heading) noexcept {
+  Eigen::Vector3d xc = fallback_heading;
+  // A fallback parallel to z_b,d too: any axis orthogonal to it will do.
+  if (F.cross(xc).squaredNorm() < kSingularHeading * kSingularHeading * F2) xc = F.unitOrthogonal();
+  const Eigen::Vector3d C = F.cross(xc);
+  // No heading rates, so the y_c terms drop out.
+  DesiredAttitude out = from_unnormalised(F, F2, C, C.squaredNorm(), F.dot(xc), 0.0, 0.0, Eigen::Vector3d::Zero(),
+                                          dF, ddF, 0.0, 0.0);
+  out.heading_singular = true;
+  return out;
+}
+
+}  // namespace detail
+
+inline DesiredAttitude desired_attitude(const Eigen::Vector3d& F, const Eigen::Vector3d& dF,
+                                        const Eigen::Vector3d& ddF, const Heading& heading,
+                                        const Eigen::Vector3d& fallback_heading) noexcept {
+  const double c = heading.cos_psi, s = heading.sin_psi;
+  // With x_c = [c, s, 0] and y_c = [-s, c, 0] horizontal, C = F_d x x_c = [-F_z s, F_z c,
+  // F_x s - F_y c], and every product with x_c or y_c has two terms (C . y_c = F_z).
+  const double F2 = F.squaredNorm();
+  const double Cz = F.x() * s - F.y() * c;
+  const double C2 = F.z() * F.z() + Cz * Cz;
+  if (C2 < detail::kSingularHeading * detail::kSingularHeading * F2)
+    return detail::singular_heading(F, dF, ddF, F2, fallback_heading);
+  return detail::from_unnormalised(F, F2, Eigen::Vector3d(-F.z() * s, F.z() * c, Cz), C2, F.x() * c + F.y() * s, -Cz,
+                                   F.z(), Eigen::Vector3d(-s, c, 0.0), dF, ddF, heading.rate_radps,
+                                   heading.acc_radps2);
 }
 
 /// The same with psi itself.
