@@ -18,6 +18,7 @@
 // b.b3'' = (b.F_d'' - 2 n' b.b3') / n for b orthogonal to b3, with n' = b3.F_d'.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross(), unitOrthogonal()
 #include <cmath>
 
 namespace geoflight::control {
