@@ -48,8 +48,7 @@ class Allocator {
     const RotorVector tol = 1e-9 * w2_max_;
     w2_ok_lo_ = w2_min_ - tol;
     w2_ok_hi_ = w2_max_ + tol;
-    w2_sat_lo_ = w2_min_ + tol;
-    w2_sat_hi_ = w2_max_ - tol;
+    at_limit_ = 2.0 * tol;  // headroom within [w2_min + tol, w2_max - tol]
     per_newton_ = inverse_.col(0);
     if (!(per_newton_.array() > 0.0).all())
       throw std::invalid_argument("vehicle: every rotor must carry a share of a pure thrust demand");
@@ -72,10 +71,11 @@ class Allocator {
     const RotorVector w2 = inverse_ * u_tau;
     // Feasible when every rotor is in range. A comparison with a NaN is false, and a NaN or an
     // Inf in the demand makes every w2 NaN or infinite (Inf * 0 is NaN): such demands fail here.
-    if (all_nonnegative(headroom(w2, w2_ok_lo_, w2_ok_hi_))) {
+    const RotorVector room = headroom(w2, w2_ok_lo_, w2_ok_hi_);
+    if (all_nonnegative(room)) {
       // Exact, nothing lost: the common case, with no forward map.
       AllocationResult out{w2.cwiseMax(w2_min_).cwiseMin(w2_max_).cwiseSqrt(), demand, Wrench{}, 0};
-      if (!all_positive(headroom(w2, w2_sat_lo_, w2_sat_hi_))) mark_saturated(w2, out);
+      if (!all_above(room, at_limit_)) mark_saturated(room, out);
       return out;
     }
     return allocate_limited(demand);
@@ -100,10 +100,11 @@ class Allocator {
     if (!math::all_finite(u_tau)) out.demand_nonfinite = replace_nonfinite(u_tau);  // (or an overflowing sum)
     const Wrench d{u_tau(0), u_tau.tail<3>()};
     RotorVector w2 = inverse_ * u_tau;
-    if (all_nonnegative(headroom(w2, w2_ok_lo_, w2_ok_hi_))) {  // feasible once the non-finite part is dropped
+    const RotorVector room = headroom(w2, w2_ok_lo_, w2_ok_hi_);
+    if (all_nonnegative(room)) {  // feasible once the non-finite part is dropped
       out.speed_radps = w2.cwiseMax(w2_min_).cwiseMin(w2_max_).cwiseSqrt();
       out.achieved = d;
-      mark_saturated(w2, out);
+      mark_saturated(room, out);
       return out;
     }
     const RotorVector d_rp = inverse_.col(1) * d.tau_Nm.x() + inverse_.col(2) * d.tau_Nm.y();
@@ -126,25 +127,25 @@ class Allocator {
     }
     w2 = w2.cwiseMax(w2_min_).cwiseMin(w2_max_);  // round-off only
     out.speed_radps = w2.cwiseSqrt();
-    mark_saturated(w2, out);
+    mark_saturated(headroom(w2, w2_ok_lo_, w2_ok_hi_), out);
     out.achieved = wrench_from_speeds(out.speed_radps);
     out.unallocated.u_T_N = d.u_T_N - out.achieved.u_T_N;
     out.unallocated.tau_Nm = d.tau_Nm - out.achieved.tau_Nm;
     return out;
   }
 
-  void mark_saturated(const RotorVector& w2, AllocationResult& out) const noexcept {
-    const RotorVector margin = headroom(w2, w2_sat_lo_, w2_sat_hi_);  // <= 0: at a limit
+  /// Rotor i is at a limit when its headroom inside the feasible range is at most at_limit_.
+  void mark_saturated(const RotorVector& room, AllocationResult& out) const noexcept {
     unsigned bits = 0;
-    for (int i = 0; i < kRotors; ++i) bits |= static_cast<unsigned>(margin(i) <= 0.0) << i;
+    for (int i = 0; i < kRotors; ++i) bits |= static_cast<unsigned>(room(i) <= at_limit_(i)) << i;
     out.saturated_rotors = static_cast<std::uint8_t>(bits);
   }
 
   static bool all_nonnegative(const RotorVector& v) noexcept {
     return (v(0) >= 0.0) & (v(1) >= 0.0) & (v(2) >= 0.0) & (v(3) >= 0.0);  // no early exits
   }
-  static bool all_positive(const RotorVector& v) noexcept {
-    return (v(0) > 0.0) & (v(1) > 0.0) & (v(2) > 0.0) & (v(3) > 0.0);
+  static bool all_above(const RotorVector& v, const RotorVector& t) noexcept {
+    return (v(0) > t(0)) & (v(1) > t(1)) & (v(2) > t(2)) & (v(3) > t(3));
   }
 
   /// Distance of each w2 inside [lo, hi]: negative outside, NaN for a NaN w2.
@@ -203,7 +204,7 @@ class Allocator {
   Eigen::Matrix4d inverse_;  ///< A^-1 with its columns in the Wrench's order u_T, tau_x, tau_y, tau_z
   RotorVector w2_min_, w2_max_, per_newton_;
   RotorVector w2_ok_lo_, w2_ok_hi_;    ///< feasible within these, allowing for round-off
-  RotorVector w2_sat_lo_, w2_sat_hi_;  ///< outside these, a rotor is at its limit
+  RotorVector at_limit_;               ///< headroom at or below this: the rotor is at its limit
   double thrust_min_N_ = 0.0, thrust_max_N_ = 0.0;
 };
 
