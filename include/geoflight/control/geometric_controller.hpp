@@ -42,11 +42,19 @@ struct ControllerParams {
   /// (RotorS's Lee controller flips the vehicle on 10 m steps without it): K_p e_p is replaced
   /// by K_v sat(K_v^-1 K_p e_p), with |sat(r)| <= this speed. Unsaturated, it is eq. (11).
   double max_approach_speed_mps = 4.0;
+  /// Braking profile of the approach: the approach speed is also at most sqrt(2 a |e_p|), the
+  /// speed from which a constant deceleration a stops at the set-point. 0 = from the vehicle.
+  double max_approach_accel_mps2 = 0.0;
   double max_velocity_error_mps = 20.0;
   double max_tilt_rad = 1.0;  ///< largest angle between z_b,d and e3 (57 deg)
   /// Thrust limits of the command, N. Filled from the vehicle by default (0 = from rotors).
+  /// thrust_max_N may be +infinity: an ideal-actuator plant (the wrench is applied as
+  /// commanded, as in the paper's Simulink model), no thrust guard.
   double thrust_min_N = 0.0;
   double thrust_max_N = 0.0;
+  /// Torque limits of the command (body x, y, z), N m. A 0 entry is filled from the rotors
+  /// (the largest torque about that axis any rotor setting gives); +infinity means no clamp.
+  Eigen::Vector3d torque_max_Nm = Eigen::Vector3d::Zero();
 
   void validate() const {
     auto positive = [](const Eigen::Vector3d& k) { return k.allFinite() && (k.array() > 0.0).all(); };
@@ -58,8 +66,10 @@ struct ControllerParams {
       throw std::invalid_argument("controller: error saturations must be positive");
     if (!(max_tilt_rad > 0.0 && max_tilt_rad < 0.5 * math::kPi))
       throw std::invalid_argument("controller: max_tilt_rad must be in (0, pi/2)");
-    if (!(thrust_min_N >= 0.0 && thrust_max_N >= 0.0))
-      throw std::invalid_argument("controller: thrust limits must be >= 0");
+    if (!(thrust_min_N >= 0.0 && std::isfinite(thrust_min_N) && thrust_max_N >= 0.0))
+      throw std::invalid_argument("controller: thrust_min_N must be finite and >= 0, thrust_max_N >= 0 (+inf allowed)");
+    if (!(torque_max_Nm.array() >= 0.0).all())  // false for a NaN
+      throw std::invalid_argument("controller: torque_max_Nm entries must be >= 0 (0 = from the rotors, +inf = no clamp)");
   }
 };
 
@@ -98,14 +108,29 @@ class GeometricController {
     if (!(params_.thrust_max_N > params_.thrust_min_N))
       throw std::invalid_argument("controller: thrust_max_N must exceed thrust_min_N");
     last_.wrench.u_T_N = std::clamp(m_ * g_, params_.thrust_min_N, params_.thrust_max_N);
+    achieved_u_T_ = last_.wrench.u_T_N;
     tan_max_tilt_ = std::tan(params_.max_tilt_rad);
+    sin_max_tilt_ = std::sin(params_.max_tilt_rad);
     kp_over_kv_ = params_.gains.K_p.cwiseQuotient(params_.gains.K_v);
     const Eigen::Matrix4d A = model::allocation_matrix(nominal);
     for (int k = 0; k < 3; ++k) {
-      tau_max_(k) = 0.0;
-      for (int i = 0; i < model::kRotors; ++i)
-        tau_max_(k) += std::abs(A(k, i)) * nominal.rotors[i].speed_max_radps * nominal.rotors[i].speed_max_radps;
+      if (params_.torque_max_Nm(k) == 0.0) {
+        for (int i = 0; i < model::kRotors; ++i)
+          params_.torque_max_Nm(k) +=
+              std::abs(A(k, i)) * nominal.rotors[i].speed_max_radps * nominal.rotors[i].speed_max_radps;
+      }
+      if (!(params_.torque_max_Nm(k) > 0.0))
+        throw std::invalid_argument("controller: the rotors give no torque about one axis; set torque_max_Nm");
     }
+    tau_max_ = params_.torque_max_Nm;
+    if (params_.max_approach_accel_mps2 == 0.0) {
+      const double T = params_.thrust_max_N, W = m_ * g_;
+      const double a_up = (T - W) / m_;
+      const double a_h = std::min(g_ * tan_max_tilt_, std::sqrt(std::max(T * T - W * W, 0.0)) / m_);
+      params_.max_approach_accel_mps2 = std::min({a_up, a_h, 0.95 * g_}) / 3.0;
+    }
+    approach_accel_ = params_.max_approach_accel_mps2;
+    four_ab2_ = 4.0 * approach_accel_ * approach_accel_;
   }
 
   /// Disturbance compensation (beyond the paper). With m v' = m g e3 - F + f_e, the thrust
@@ -124,6 +149,16 @@ class GeometricController {
     }
   }
   double mass_kg() const noexcept { return m_; }
+
+  /// The thrust the actuators actually produce for the last command (for instance the
+  /// allocator's AllocationResult::achieved.u_T_N), N: the outer loop's model of the
+  /// acceleration (e_p'' in F_d') uses it instead of the commanded u_T. Each inner-loop cycle
+  /// resets it to the command, so a loop that never calls this gets the command; non-finite
+  /// values are ignored.
+  void set_achieved_thrust(double u_T_N) noexcept {
+    if (std::isfinite(u_T_N)) achieved_u_T_ = u_T_N;
+  }
+  double achieved_thrust_N() const noexcept { return achieved_u_T_; }
 
   /// Outer loop (eqs. 9, 11, 12, 8): thrust vector, R_d and its feed-forward rates.
   void update_outer(const sim::RigidBodyState& x, const trajectory::FlatReference& ref) noexcept {
@@ -147,14 +182,27 @@ class GeometricController {
     last_.e_p = e_p;
     last_.e_v = e_v;
     const GeometricGains& k = params_.gains;
-    // r = K_v^-1 K_p e_p: the speed at which the position term alone would fly home.
+    // r = K_v^-1 K_p e_p: the speed at which the position term alone would fly home. Its
+    // length is at most max_approach_speed_mps and sqrt(2 a |e_p|), the speed from which the
+    // deceleration a stops at the set-point: without that braking profile, Table III gains on
+    // the ArDrone reached the set-point at 4 m/s, could not turn to brake within the rotors'
+    // torque and kept a limit cycle (docs/equations.md, "The controller at its limits").
     Eigen::Vector3d r = kp_over_kv_.cwiseProduct(e_p);
     Eigen::Vector3d dr = kp_over_kv_.cwiseProduct(e_v);
-    if (r.squaredNorm() > params_.max_approach_speed_mps * params_.max_approach_speed_mps) {
-      const double r_norm = r.norm();
+    const double r2 = r.squaredNorm(), ep2 = e_p.squaredNorm();
+    const double v_max = params_.max_approach_speed_mps;
+    if (r2 > v_max * v_max || r2 * r2 > four_ab2_ * ep2) {
+      const double r_norm = std::sqrt(r2);
       const Eigen::Vector3d n = r / r_norm;
-      const double scale = params_.max_approach_speed_mps / r_norm;
-      dr = scale * (dr - n * n.dot(dr));
+      const double ep_norm = std::sqrt(ep2);
+      const double v_brake = std::sqrt(2.0 * approach_accel_ * ep_norm);
+      double speed = v_max, dspeed = 0.0;
+      if (v_brake < v_max) {
+        speed = v_brake;
+        dspeed = approach_accel_ * e_p.dot(e_v) / (ep_norm * v_brake);
+      }
+      const double scale = speed / r_norm;
+      dr = scale * (dr - n * n.dot(dr)) + dspeed * n;
       r *= scale;
       outer_status_ |= kStatusPositionErrorSaturated;
     }
@@ -172,8 +220,9 @@ class GeometricController {
       outer_status_ |= kStatusNonfiniteReference;
       return;
     }
-    // e_p'' = v' - a_d with m v' = m g e3 - u_T R e3 + f_e_hat.
-    const Eigen::Vector3d dde_p = (G - last_.wrench.u_T_N * x.R.col(2)) * inv_m_;
+    // e_p'' = v' - a_d with m v' = m g e3 - u_T R e3 + f_e_hat, u_T the thrust achieved last
+    // cycle (the command when the loop did not report it).
+    const Eigen::Vector3d dde_p = (G - achieved_u_T_ * x.R.col(2)) * inv_m_;
     Eigen::Vector3d dF = k.K_v.cwiseProduct(dr + dde_p) - m_ * ref.j;
     Eigen::Vector3d ddF = (outer_status_ & kStatusPositionErrorSaturated ? Eigen::Vector3d::Zero()
                                                                           : Eigen::Vector3d(k.K_p.cwiseProduct(dde_p))) -
@@ -196,14 +245,28 @@ class GeometricController {
       dF.setZero();
       ddF.setZero();
     }
-    // Thrust guard: |F_d| within what the rotors give, keeping the vertical part (altitude)
-    // and shortening the horizontal part.
-    if (F.squaredNorm() > params_.thrust_max_N * params_.thrust_max_N) {
-      const double vertical = std::min(F.z(), params_.thrust_max_N);
-      const double room = std::sqrt(params_.thrust_max_N * params_.thrust_max_N - vertical * vertical);
-      const double h = F.head<2>().norm();
-      if (h > 0.0) F.head<2>() *= room / h;
-      F.z() = vertical;
+    // Thrust guard: |F_d| <= thrust_max_N, shared out in this order:
+    //   1. the vertical part up to the weight-holding share min(F_z, G_z) (G_z: gravity, the
+    //      reference acceleration and the estimated force, without the error terms): the
+    //      vehicle does not fall;
+    //   2. the horizontal part (braking, steering), at most T sin(max_tilt) so that the tilt
+    //      guard above still holds;
+    //   3. what is left to the vertical part beyond the weight share (climbing).
+    // Keeping the whole vertical demand first would give up horizontal braking exactly when it
+    // is needed (a vehicle that has sunk asks for a large vertical part and would fly on into
+    // an obstacle); keeping the horizontal part before the weight share would trade altitude
+    // for it without bound. With thrust_max_N = +inf the test is false and nothing is done.
+    const double T = params_.thrust_max_N;
+    if (F.squaredNorm() > T * T) {
+      const double hold = std::min(std::min(F.z(), std::max(G.z(), min_vertical)), T);
+      const double h_room = std::min(std::sqrt(T * T - hold * hold), T * sin_max_tilt_);
+      const double h2 = F.head<2>().squaredNorm();
+      double h = std::sqrt(h2);
+      if (h > h_room) {
+        F.head<2>() *= h_room / h;
+        h = h_room;
+      }
+      F.z() = std::min(F.z(), std::sqrt(std::max(T * T - h * h, 0.0)));
       dF.setZero();
       ddF.setZero();
       outer_status_ |= kStatusThrustClamped;
@@ -273,10 +336,11 @@ class GeometricController {
       tau.setZero();
       status |= kStatusNonfiniteState;
     }
-    tau = tau.cwiseMax(-tau_max_).cwiseMin(tau_max_);  // beyond what any rotor setting gives
+    tau = limit_torque(tau);
     last_.e_R = e_R;
     last_.e_omega = e_omega;
     last_.wrench.u_T_N = u_T;
+    achieved_u_T_ = u_T;  // until the loop reports what the actuators gave
     last_.wrench.tau_Nm = tau;
     last_.status = status;
     return last_;
@@ -346,13 +410,26 @@ class GeometricController {
     return hold_;
   }
 
+  /// Roll/pitch torque scaled along its own direction into the box |tau_x| <= tau_max_x,
+  /// |tau_y| <= tau_max_y (a per-axis clamp would turn it: a demand that mostly rolls would
+  /// come out as a diagonal); yaw clamped on its own. +inf limits leave tau as it is.
+  Eigen::Vector3d limit_torque(const Eigen::Vector3d& tau) const noexcept {
+    const double ax = std::abs(tau.x()), ay = std::abs(tau.y());
+    double s = 1.0;
+    if (ax > tau_max_.x()) s = tau_max_.x() / ax;
+    if (ay * s > tau_max_.y()) s = tau_max_.y() / ay;
+    return Eigen::Vector3d(s * tau.x(), s * tau.y(), std::clamp(tau.z(), -tau_max_.z(), tau_max_.z()));
+  }
+
   ControllerParams params_;
   double m_ = 1.0, inv_m_ = 1.0, g_ = 9.81;
   model::Inertia J_;
   Eigen::Vector3d f_e_hat_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d tau_e_hat_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d tau_max_ = Eigen::Vector3d::Zero();
-  double tan_max_tilt_ = 1.0;
+  double tan_max_tilt_ = 1.0, sin_max_tilt_ = 0.8;
+  double approach_accel_ = 1.0, four_ab2_ = 4.0;
+  double achieved_u_T_ = 0.0;  ///< the thrust the actuators gave for the last command, N
   Eigen::Vector3d kp_over_kv_ = Eigen::Vector3d::Ones();  ///< K_v^-1 K_p, for the approach-speed saturation
   ControllerOutput last_;
   Eigen::Vector3d omega_d_world_ = Eigen::Vector3d::Zero();      ///< R_d omega_d, set with last_.R_d
