@@ -168,10 +168,11 @@ TEST(Controller, FarSetPointIsFlownWithBoundedTiltAndNoFlip) {
   }
   EXPECT_TRUE(saturated_seen);
   EXPECT_LT(max_tilt, cp.max_tilt_rad + 0.15) << stiff;
-  // Table I settles. Table III (tuned for tracking small errors) does not flip either, but
-  // with the rotors' roll torque limit (0.76 N m against K_R = 10) it keeps a bounded limit
-  // cycle around the set-point.
-  EXPECT_LT((loop.plant.state().p - ref.p).norm(), stiff ? 5.0 : 0.01) << stiff;
+  // Both settle. Table III used to keep a limit cycle of a few metres here: it reached the
+  // set-point at 4 m/s and could not turn to brake within the rotors' 0.76 N m of roll/pitch
+  // torque; the approach's braking profile now starts braking in time
+  // (test_controller_saturation.cpp).
+  EXPECT_LT((loop.plant.state().p - ref.p).norm(), 0.01) << stiff;
   }
 }
 
