@@ -436,7 +436,9 @@ std::string GeneratedWorld::describe() const {
   s << "seed " << seed << " " << name_of(kind) << " " << name_of(scenario.mission.kind) << ": "
     << scenario.obstacles.size() << " obstacles (" << boxes << " boxes, " << cylinders << " cylinders, " << meshes
     << " meshes), start (" << scenario.start.p.x() << ", " << scenario.start.p.y() << "), "
-    << scenario.mission.goals.size() << " goals, grid path " << path_length_m << " m, duration "
+    << scenario.mission.goals.size() << " goals";
+  for (const auto& g : scenario.mission.goals) s << " (" << g.x() << ", " << g.y() << ", " << g.z() << ")";
+  s << ", grid path " << path_length_m << " m, duration "
     << scenario.duration_s << " s, world draws " << world_draws;
   return s.str();
 }

@@ -9,9 +9,12 @@
 // replaced. Frame: NED (altitude h is z = -h).
 //
 // What the generator guarantees (and tests/app/test_generated_worlds.cpp checks):
-//  * every obstacle stands on the ground and reaches at least obstacle_top_above_flight_m
-//    above the highest flight altitude, so the planar lidar of online missions crosses every
-//    obstacle at every altitude the vehicle flies (nothing is hidden below the scan plane);
+//  * every obstacle stands on the ground and its highest point is at least
+//    obstacle_top_above_flight_m above the highest flight altitude (meshes shorter than that
+//    are scaled up), so the planar lidar of online missions crosses every obstacle at every
+//    goal altitude. Parts of a mesh may be lower: the gas station's shop is 3.5 m tall under
+//    its 5.1 m canopy. A vehicle that climbs above the band can still meet a roof it never
+//    scanned;
 //  * the start (z = 0, and its vertical column up to the top of the flight band) and every
 //    goal are at least collision radius + goal_clearance_m from every obstacle;
 //  * on a 2-D grid of grid_cell_m cells over the extent plus grid_margin_m, a cell is
