@@ -12,9 +12,14 @@
 #include <new>
 
 #include "geoflight/control/geometric_controller.hpp"
+#include "geoflight/estimation/mass_estimator.hpp"
 #include "geoflight/estimation/wrench_estimator.hpp"
 #include "geoflight/model/allocation.hpp"
+#include "geoflight/model/flight_envelope.hpp"
 #include "geoflight/planning/apf.hpp"
+#include "geoflight/planning/apf_planner.hpp"
+#include "geoflight/planning/local_minimum.hpp"
+#include "geoflight/planning/reference_shaper.hpp"
 #include "geoflight/sim/disturbance.hpp"
 #include "geoflight/sim/quadrotor_sim.hpp"
 #include "geoflight/trajectory/min_jerk.hpp"
@@ -113,6 +118,65 @@ TEST(NoAllocation, LoopStepCallsDoNotTouchTheHeap) {
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
+}
+
+// The per-cycle calls of the limits work: the shaped dynamic APF (with its guards, the lead
+// bound and the local-minimum escape as its source), the ideal-actuator plant step, the
+// controller's achieved-thrust input, and the mass estimator.
+TEST(NoAllocation, ShapedPlannerIdealPlantAndEstimatorStepsDoNotTouchTheHeap) {
+  const model::QuadrotorParams v = model::ardrone();
+  const model::FlightEnvelope env = model::flight_envelope(v, {});
+  control::ControllerParams cp;
+  cp.thrust_max_N = INFINITY;
+  cp.torque_max_Nm.setConstant(INFINITY);
+  control::GeometricController ctrl(v, cp);
+  sim::QuadrotorSim plant(v, sim::SimParams{});
+  planning::DynamicApfParams dp;
+  dp.max_speed_mps = 1.5;
+  dp.shaper.max_acceleration_mps2 = env.max_acceleration_mps2;
+  dp.shaper.max_jerk_mps3 = env.max_jerk_mps3;
+  dp.shaper.max_snap_mps4 = env.max_snap_mps4;
+  dp.shaper.design_step_mps = 1.5;
+  dp.reference_clearance_m = 0.3;
+  dp.ground_clearance_m = 0.25;
+  dp.max_lead_m = 1.0;
+  dp.hold_when_stuck = true;
+  planning::DynamicApf apf(dp);
+  apf.reset(Eigen::Vector3d::Zero(), Eigen::Vector3d(6, 0, -1));
+  const Eigen::Vector3d obstacle(3.0, 0.0, -1.0);
+  auto source = [&](const Eigen::Vector3d& q, planning::RepulsionAccumulator& acc) noexcept {
+    planning::ObstacleInfluence o;
+    o.eta_m = (q - obstacle).norm() - 0.5;
+    o.nearest_m = obstacle;
+    acc.add(o);
+  };
+  planning::LocalMinimumEscape<decltype(source)> escape(source, dp.apf);
+  estimation::MassEstimatorParams mp;
+  mp.nominal_mass_kg = v.mass_kg;
+  estimation::MassEstimator mass(mp);
+  planning::ReferenceShaper shaper(dp.shaper);
+  shaper.reset(Eigen::Vector3d::Zero());
+
+  const long before = g_allocations.load();
+  double sink = 0.0;
+  for (int k = 0; k < 5000; ++k) {
+    if (k % 10 == 0) {
+      const Eigen::Vector3d& p = plant.state().p;
+      escape.update(apf.apf_point(), apf.goal(), 0.01);
+      apf.step(apf.apf_point(), 0.01, escape, 0.0, &p);
+      if (k == 3000) apf.set_stuck();
+      shaper.track(Eigen::Vector3d(1, 2, -3), Eigen::Vector3d(0.5, 0, 0), 0.01);
+    }
+    const trajectory::FlatReference ref = apf.reference_at((k % 10) * 1e-3);
+    const control::ControllerOutput& out = ctrl.update(plant.state(), ref);
+    ctrl.set_achieved_thrust(out.wrench.u_T_N);
+    plant.step_wrench(out.wrench, sim::ExternalWrench{});
+    mass.update(Eigen::Vector3d(0, 0, 0.5), 1e-3);
+    sink += ref.a.norm() + shaper.state().v.x() + mass.raw_mass_kg() + shaper.stopping_speed(0.5);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(sink));
+  EXPECT_GT(apf.guard_cycles() + static_cast<long long>(apf.holding()), 0) << "the guards were not exercised";
   // The counter does count: a std::vector must register.
   const long probe = g_allocations.load();
   std::vector<double> v_probe(100);

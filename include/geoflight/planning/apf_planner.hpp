@@ -24,6 +24,8 @@
 
 #include "geoflight/planning/apf.hpp"
 #include "geoflight/planning/force_filter.hpp"
+#include "geoflight/planning/reference_shaper.hpp"
+#include "geoflight/trajectory/reference.hpp"
 
 namespace geoflight::planning {
 
@@ -109,11 +111,17 @@ struct OfflinePlannerParams {
   std::size_t max_iterations = 200000;
   double max_time_s = 1000.0;
   StuckParams stuck{};
+  /// As DynamicApfParams: no step toward an obstacle once the clearance is below this (m),
+  /// and no waypoint below the ground's clearance once the path has climbed above it.
+  double reference_clearance_m = -std::numeric_limits<double>::infinity();
+  double ground_clearance_m = std::numeric_limits<double>::infinity();
 
   void validate() const {
     apf.validate();
     alpha.validate();
     stuck.validate();
+    if (std::isnan(reference_clearance_m)) throw std::invalid_argument("OfflinePlannerParams: reference_clearance_m is NaN");
+    if (!(ground_clearance_m >= 0.0)) throw std::invalid_argument("OfflinePlannerParams: ground_clearance_m must be >= 0");
     if (!(dt_s > 0.0) || !std::isfinite(dt_s)) throw std::invalid_argument("OfflinePlannerParams: dt_s must be finite and > 0");
     if (!(goal_tolerance_m > 0.0)) throw std::invalid_argument("OfflinePlannerParams: goal_tolerance_m must be > 0");
     if (!(max_speed_mps > 0.0)) throw std::invalid_argument("OfflinePlannerParams: max_speed_mps must be > 0");
@@ -153,6 +161,8 @@ class OfflineApfPlanner {
     StuckMonitor stuck(p_.stuck);
     Eigen::Vector3d q = start;
     double t = 0.0;
+    bool floor_armed = false;
+    long settled_for = 0;  // consecutive steps slower than 0.1 mm/s
     out.waypoints.push_back({0.0, q, Eigen::Vector3d::Zero()});
     stuck.reset(0.0, (goal - q).norm());
     if ((goal - q).norm() < p_.goal_tolerance_m) {
@@ -165,7 +175,17 @@ class OfflineApfPlanner {
       Eigen::Vector3d v = filter.update(F.total, t);  // eq. (30)
       const double speed = v.norm();
       if (speed > p_.max_speed_mps) v *= p_.max_speed_mps / speed;
+      if (F.min_eta_m < p_.reference_clearance_m) {  // no step further in
+        const double n = F.repulsive.norm();
+        const double inward = n > 0.0 ? -v.dot(F.repulsive) / n : 0.0;
+        if (inward > 0.0) v += (inward / n) * F.repulsive;
+      }
       q += v * p_.dt_s;  // q <- q + F T_s
+      if (std::isfinite(p_.ground_clearance_m)) {
+        const double floor_z = -p_.ground_clearance_m;
+        if (q.z() <= floor_z) floor_armed = true;
+        if (floor_armed && goal.z() <= floor_z && q.z() > floor_z) q.z() = floor_z;
+      }
       t = static_cast<double>(k + 1) * p_.dt_s;  // no accumulated rounding in the time stamps
       out.path_length_m += v.norm() * p_.dt_s;
       out.waypoints.push_back({t, q, v});
@@ -176,6 +196,14 @@ class OfflineApfPlanner {
         break;
       }
       if (stuck.update(t, dist, F.total.norm())) {
+        out.status = ApfStatus::stuck;
+        break;
+      }
+      // Near the goal the monitor is off; an equilibrium there (a goal inside some obstacle's
+      // eta_0, where the repulsion balances the attraction short of it) is settled, not planned
+      // on until max_time: the chart stops and reports how far from the goal it came to rest.
+      settled_for = v.norm() < 1e-4 ? settled_for + 1 : 0;
+      if (dist <= p_.stuck.active_beyond_m && settled_for * p_.dt_s >= p_.stuck.force_hold_s) {
         out.status = ApfStatus::stuck;
         break;
       }
@@ -210,15 +238,35 @@ struct DynamicApfParams {
   std::size_t max_iterations = std::numeric_limits<std::size_t>::max();
   double max_time_s = std::numeric_limits<double>::infinity();
   StuckParams stuck{};
+  /// Bounds on a_d, j_d, s_d (all infinite: v_d is the force itself and a_d its difference,
+  /// the paper's planner).
+  ReferenceShaperParams shaper{};
+  /// Where the reference may not go (beyond the paper). The reference is stopped from moving
+  /// further toward an obstacle once its clearance (eta at q) is below this, m.
+  double reference_clearance_m = -std::numeric_limits<double>::infinity();
+  /// The ground z = 0 as an obstacle: once the reference has climbed above this height it is
+  /// kept there (NED: z <= -ground_clearance_m), unless the goal itself is lower (a landing).
+  /// Infinite: no ground.
+  double ground_clearance_m = std::numeric_limits<double>::infinity();
+  /// Largest lead of the reference over the vehicle (|p_d - p|, m) before the command stops
+  /// pulling it further away; faded in from half of it. Infinite: no bound.
+  double max_lead_m = std::numeric_limits<double>::infinity();
+  /// When stuck, the command is zero: the reference brakes (within the shaper's bounds) and
+  /// holds instead of drifting on.
+  bool hold_when_stuck = false;
 
   void validate() const {
     apf.validate();
     alpha.validate();
     stuck.validate();
+    if (shaper.enabled()) shaper.validate();
     if (!(goal_tolerance_m > 0.0)) throw std::invalid_argument("DynamicApfParams: goal_tolerance_m must be > 0");
     if (!(max_speed_mps > 0.0)) throw std::invalid_argument("DynamicApfParams: max_speed_mps must be > 0");
     if (max_iterations == 0 || !(max_time_s > 0.0))
       throw std::invalid_argument("DynamicApfParams: max_iterations and max_time_s must be > 0");
+    if (std::isnan(reference_clearance_m)) throw std::invalid_argument("DynamicApfParams: reference_clearance_m is NaN");
+    if (!(ground_clearance_m >= 0.0)) throw std::invalid_argument("DynamicApfParams: ground_clearance_m must be >= 0");
+    if (!(max_lead_m > 0.0)) throw std::invalid_argument("DynamicApfParams: max_lead_m must be > 0");
   }
 };
 
@@ -237,9 +285,12 @@ struct DesiredState {
 
 class DynamicApf {
  public:
-  explicit DynamicApf(const DynamicApfParams& p) : p_(p), filter_(p.alpha), stuck_(p.stuck) { p_.validate(); }
+  explicit DynamicApf(const DynamicApfParams& p) : p_(p), filter_(p.alpha), stuck_(p.stuck), shaper_(p.shaper) {
+    p_.validate();
+  }
 
-  /// Starts at rest at p0 (v = 0, so the first a_d is v_1 / T_s: use the filter to soften it).
+  /// Starts at rest at p0 (v = 0; unshaped, the first a_d is v_1 / T_s: use the filter or the
+  /// shaper to soften it).
   void reset(const Eigen::Vector3d& p0, const Eigen::Vector3d& goal, double yaw0_rad = 0.0) noexcept {
     goal_ = goal;
     out_ = DesiredState{};
@@ -247,38 +298,88 @@ class DynamicApf {
     out_.yaw_rad = yaw0_rad;
     filter_.reset();
     stuck_.reset(0.0, (goal - p0).norm());
+    shaper_.reset(p0);
+    cycle_start_ = shaper_.state();
+    apf_p_ = p0;
+    apf_v_.setZero();
+    cycle_snap_.setZero();
     iterations_ = 0;
+    floor_armed_ = false;
+    shaped_floor_armed_ = false;
+    holding_ = false;
+    guard_cycles_ = 0;
   }
 
   /// A new goal (a goal sequence) keeps the motion state; it restarts the stuck window only.
   void set_goal(const Eigen::Vector3d& goal) noexcept {
     goal_ = goal;
     out_.status = ApfStatus::running;
+    holding_ = false;
     stuck_.reset(out_.t_s, (goal - out_.p_d).norm());
+  }
+
+  /// Declares the planner stuck from outside (e.g. a local-minimum escape that gave up): it
+  /// holds, as on its own detection, until set_goal() or reset().
+  void set_stuck() noexcept {
+    out_.status = ApfStatus::stuck;
+    holding_ = p_.hold_when_stuck;
   }
 
   const Eigen::Vector3d& goal() const noexcept { return goal_; }
   const DesiredState& state() const noexcept { return out_; }
+  /// True while the reference is held because the planner is stuck.
+  bool holding() const noexcept { return holding_; }
+  /// Planner cycles in which a clearance or ground guard stopped the reference.
+  long long guard_cycles() const noexcept { return guard_cycles_; }
 
-  /// One planner cycle: F(q) from eq. (22) at q (the measured or the planned position, the
-  /// caller's choice), then v_d = F (filtered, speed-limited), x_k = x_{k-1} + v T_s,
-  /// a = (v - v_{k-1}) / T_s, phi_k = phi_{k-1} + omega_phi T_s and a_phi by differencing.
-  /// The status is reported, never acted on: stopping the reference would itself be a
-  /// velocity step. `stuck` stays set until reset() or set_goal(). A non-positive dt leaves
-  /// the state unchanged. `source` must not throw.
+  /// One planner cycle: F(q) from eq. (22) at q (the APF's own point apf_point(), or the
+  /// measured position: the caller's choice), then v = F (filtered, speed-limited) moves the
+  /// APF point, x_k = x_{k-1} + v T_s (the paper's p_d), and phi_k = phi_{k-1} + omega_phi T_s
+  /// with a_phi by differencing. Unshaped, the APF point is p_d and a_d = (v_k - v_{k-1}) / T_s.
+  /// Shaped, p_d follows the APF point through the shaper (ReferenceShaper::track): the APF
+  /// keeps its own first-order dynamics (a stiff repulsion fed back through the shaper's lag
+  /// would oscillate), and the reference reaching the controller stays within the bounds.
+  /// `vehicle_p` (optional, may be null) is where the vehicle is, for the lead bound. When
+  /// stuck the planner holds if hold_when_stuck is set; otherwise the status is only reported.
+  /// `stuck` stays set until reset() or set_goal(). A non-positive dt leaves the state
+  /// unchanged. `source` must not throw.
   template <class Source>
-  const DesiredState& step(const Eigen::Vector3d& q, double dt_s, Source&& source,
-                           double yaw_rate_radps = 0.0) noexcept {
+  const DesiredState& step(const Eigen::Vector3d& q, double dt_s, Source&& source, double yaw_rate_radps = 0.0,
+                           const Eigen::Vector3d* vehicle_p = nullptr) noexcept {
     if (!(dt_s > 0.0)) return out_;
-    const Eigen::Vector3d v_prev = out_.v_d;
     const double w_prev = out_.yaw_rate_radps;
     out_.force = total_force(q, goal_, p_.apf, source);
     Eigen::Vector3d v = filter_.update(out_.force.total, out_.t_s);  // eq. (30)
     const double speed = v.norm();
     if (speed > p_.max_speed_mps) v *= p_.max_speed_mps / speed;
-    out_.p_d += v * dt_s;
-    out_.v_d = v;
-    out_.a_d = (v - v_prev) / dt_s;
+    if (holding_) v.setZero();
+    // Take-off: straight up to the ground's clearance before any horizontal motion (near the
+    // ground a planar lidar's returns fall in the map's ground band, so the map is blind there).
+    if (std::isfinite(p_.ground_clearance_m) && !floor_armed_ && goal_.z() <= -p_.ground_clearance_m)
+      v = Eigen::Vector3d(0.0, 0.0, -v.norm());
+    if (vehicle_p != nullptr && std::isfinite(p_.max_lead_m)) limit_lead(v, *vehicle_p);
+    guarded_ = false;
+    if (out_.force.min_eta_m < p_.reference_clearance_m) guarded_ |= remove_inward(v, out_.force.repulsive);
+    const Eigen::Vector3d v_prev = apf_v_;
+    apf_p_ += v * dt_s;
+    apf_v_ = v;
+    guarded_ |= apply_floor(apf_p_, floor_armed_);
+    if (!shaper_.params().enabled()) {
+      out_.p_d = apf_p_;
+      out_.v_d = v;
+      out_.a_d = (v - v_prev) / dt_s;
+    } else {
+      cycle_start_ = shaper_.state();
+      Eigen::Vector3d v_cmd = shaper_.tracking_command(apf_p_, apf_v_);
+      guard_shaped(source, v_cmd);
+      cycle_snap_ = shaper_.step(v_cmd, dt_s).s;
+      floor_shaped();
+      const ShapedReference& y = shaper_.state();
+      out_.p_d = y.p;
+      out_.v_d = y.v;
+      out_.a_d = y.a;
+    }
+    if (guarded_) ++guard_cycles_;
     out_.yaw_rate_radps = yaw_rate_radps;
     out_.yaw_rad += yaw_rate_radps * dt_s;
     out_.yaw_accel_radps2 = (yaw_rate_radps - w_prev) / dt_s;
@@ -291,6 +392,7 @@ class DynamicApf {
       out_.status = ApfStatus::reached;
     } else if (out_.status == ApfStatus::stuck || stuck_now) {
       out_.status = ApfStatus::stuck;
+      holding_ = p_.hold_when_stuck;
     } else if (iterations_ >= p_.max_iterations) {
       out_.status = ApfStatus::max_iterations;
     } else if (out_.t_s >= p_.max_time_s) {
@@ -301,13 +403,121 @@ class DynamicApf {
     return out_;
   }
 
+  /// The APF's own kinematic point (the paper's p_d; the shaped reference follows it).
+  const Eigen::Vector3d& apf_point() const noexcept { return apf_p_; }
+
+  /// The shaped reference tau_s after the start of the last cycle (0 <= tau_s <= its dt): the
+  /// polynomial of the cycle's constant snap, so that a controller faster than the planner
+  /// flies a smooth reference. Unshaped, the end of the cycle (the paper's held reference).
+  trajectory::FlatReference reference_at(double tau_s) const noexcept {
+    trajectory::FlatReference r;
+    r.yaw = out_.yaw_rad;
+    r.yaw_rate = out_.yaw_rate_radps;
+    if (!shaper_.params().enabled() || guarded_) {
+      r.p = out_.p_d;
+      r.v = out_.v_d;
+      r.a = out_.a_d;
+      if (guarded_) r.j = shaper_.state().j;
+      return r;
+    }
+    const ShapedReference& x = cycle_start_;
+    const Eigen::Vector3d& s = cycle_snap_;
+    const double t = tau_s, t2 = t * t / 2.0, t3 = t2 * t / 3.0, t4 = t3 * t / 4.0;
+    r.p = x.p + x.v * t + x.a * t2 + x.j * t3 + s * t4;
+    r.v = x.v + x.a * t + x.j * t2 + s * t3;
+    r.a = x.a + x.j * t + s * t2;
+    r.j = x.j + s * t;
+    r.s = s;
+    return r;
+  }
+
  private:
+  /// Removes the command's component that pulls the reference further ahead of the vehicle,
+  /// faded in between half the bound and the bound.
+  void limit_lead(Eigen::Vector3d& v, const Eigen::Vector3d& vehicle_p) const noexcept {
+    const Eigen::Vector3d lead = apf_p_ - vehicle_p;
+    const double n = lead.norm();
+    if (!(n > 0.5 * p_.max_lead_m) || !std::isfinite(n)) return;
+    const Eigen::Vector3d u = lead / n;
+    const double along = v.dot(u);
+    if (along <= 0.0) return;
+    const double w = std::min(1.0, (n - 0.5 * p_.max_lead_m) / (0.5 * p_.max_lead_m));
+    v -= w * along * u;
+  }
+
+  /// Removes the part of v that heads into the obstacles (against the repulsion).
+  static bool remove_inward(Eigen::Vector3d& v, const Eigen::Vector3d& repulsion) noexcept {
+    const double n = repulsion.norm();
+    if (!(n > 0.0) || !std::isfinite(n)) return false;
+    const double inward = -v.dot(repulsion) / n;
+    if (!(inward > 0.0)) return false;
+    v += (inward / n) * repulsion;
+    return true;
+  }
+
+  /// The ground as an obstacle: once above its clearance, a point is kept there (NED: z <=
+  /// -ground_clearance_m) unless the goal itself is lower (a landing). True when it acted.
+  bool apply_floor(Eigen::Vector3d& p, bool& armed) const noexcept {
+    if (!std::isfinite(p_.ground_clearance_m)) return false;
+    const double floor_z = -p_.ground_clearance_m;
+    if (p.z() <= floor_z) armed = true;
+    if (!armed || goal_.z() > floor_z || !(p.z() > floor_z)) return false;
+    p.z() = floor_z;
+    return true;
+  }
+
+  /// The shaped reference trails the APF point and may cut toward an obstacle the point has
+  /// already turned from: its command's approach speed is limited to what it can stop from
+  /// before reference_clearance_m (ReferenceShaper::stopping_speed), and inside it the motion
+  /// toward the obstacle is removed. The clearance is queried where the reference is.
+  template <class Source>
+  void guard_shaped(Source&& source, Eigen::Vector3d& v_cmd) noexcept {
+    if (!std::isfinite(p_.reference_clearance_m)) return;
+    const Eigen::Vector3d& p = shaper_.state().p;
+    RepulsionAccumulator acc(p, p_.apf.eta_min_m);
+    source(p, acc);
+    const double n = acc.force().norm();
+    if (!(n > 0.0) || !std::isfinite(n) || !std::isfinite(acc.min_eta_m())) return;
+    const Eigen::Vector3d in = -acc.force() / n;  // toward the obstacles
+    const double margin = acc.min_eta_m() - p_.reference_clearance_m;
+    if (margin <= 0.0) {
+      shaper_.stop_along(in);
+      guarded_ = true;
+    }
+    const double allowed = shaper_.stopping_speed(margin);
+    const double approach = v_cmd.dot(in);
+    if (approach > allowed) {
+      v_cmd -= (approach - allowed) * in;
+      guarded_ = true;
+    }
+  }
+
+  /// The ground's clearance for the shaped reference, once it has climbed above it.
+  void floor_shaped() noexcept {
+    Eigen::Vector3d p = shaper_.state().p;
+    if (apply_floor(p, shaped_floor_armed_)) {
+      shaper_.set_position(p);
+      shaper_.stop_along(Eigen::Vector3d::UnitZ());  // NED: down
+      guarded_ = true;
+    }
+  }
+
   DynamicApfParams p_;
   ForceFilter filter_;
   StuckMonitor stuck_;
+  ReferenceShaper shaper_;
+  ShapedReference cycle_start_{};
+  Eigen::Vector3d cycle_snap_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d apf_p_ = Eigen::Vector3d::Zero();  ///< the APF's kinematic point
+  Eigen::Vector3d apf_v_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
   DesiredState out_{};
   std::size_t iterations_ = 0;
+  bool floor_armed_ = false;         ///< the APF point has climbed above the ground's clearance
+  bool shaped_floor_armed_ = false;  ///< the shaped reference has (it trails the APF point)
+  bool holding_ = false;
+  bool guarded_ = false;
+  long long guard_cycles_ = 0;
 };
 
 }  // namespace geoflight::planning

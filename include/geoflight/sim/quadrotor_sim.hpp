@@ -7,6 +7,11 @@
 // after every step (Bjorck iteration, math::project_to_so3). The RK4 drift off SO(3) per step
 // is O(dt^5), so the projection does not change the order of the method.
 //
+// Ideal actuators (step_wrench): the wrench (u_T, tau) is applied as commanded, held over the
+// step, without rotor limits or motor lag, as the paper's Simulink model did (its plant had no
+// saturation block). The rotor speeds of the state are then those the inverse of eq. (4) gives
+// for the wrench (zero where it asks a negative w^2), for the log only.
+//
 // Ground: the plane z = 0 (NED, so z > 0 is below ground). Contact is inelastic with full
 // sliding friction: a step that ends below ground puts the vehicle back on z = 0 and removes
 // its downward and horizontal velocity, so it rests until its thrust lifts it off. Rotation is
@@ -21,6 +26,7 @@
 #include "geoflight/math/so3.hpp"
 #include "geoflight/model/inertia.hpp"
 #include "geoflight/model/quadrotor.hpp"
+#include "geoflight/model/wrench.hpp"
 #include "geoflight/sim/rigid_body_state.hpp"
 
 namespace geoflight::sim {
@@ -49,6 +55,7 @@ class QuadrotorSim {
     params_.validate();
     A_ = model::allocation_matrix(plant_);
     A_eff_ = A_;
+    A_inv_ = A_.inverse();
     inv_m_ = 1.0 / plant_.mass_kg;
     J_ = model::Inertia(plant_.inertia_kgm2);
     for (int i = 0; i < model::kRotors; ++i) {
@@ -70,7 +77,6 @@ class QuadrotorSim {
   /// `ExternalWrench disturbance(double t, const RigidBodyState& x) noexcept`.
   template <class Disturbance>
   void step(const model::RotorVector& speed_cmd_radps, const Disturbance& disturbance) noexcept {
-    const double h = params_.dt_s;
     model::RotorVector cmd = speed_cmd_radps.cwiseMax(speed_min_).cwiseMin(speed_max_);
     for (int i = 0; i < model::kRotors; ++i)
       if (!std::isfinite(speed_cmd_radps(i))) cmd(i) = x_.rotor_speed_radps(i);
@@ -81,6 +87,32 @@ class QuadrotorSim {
       if (rate == 0.0) x_.rotor_speed_radps(i) = cmd(i);
     }
 
+    wrench_applied_ = false;
+    integrate(disturbance);
+  }
+
+  /// One RK4 step of dt_s with the wrench applied as commanded (ideal actuators), held over
+  /// the step: u_T (N) along -z_b and tau (N m, body). Non-finite components keep their
+  /// previous value.
+  template <class Disturbance>
+  void step_wrench(const model::Wrench& w, const Disturbance& disturbance) noexcept {
+    const Eigen::Vector4d u(w.tau_Nm.x(), w.tau_Nm.y(), w.tau_Nm.z(), w.u_T_N);
+    for (int i = 0; i < 4; ++i)
+      if (std::isfinite(u(i))) wrench_(i) = u(i);
+    wrench_applied_ = true;
+    x_.rotor_speed_radps = (A_inv_ * wrench_).cwiseMax(0.0).cwiseSqrt();
+    cmd_ = x_.rotor_speed_radps;
+    integrate(disturbance);
+  }
+
+  void step_wrench(const model::Wrench& w, const ExternalWrench& ext = {}) noexcept {
+    step_wrench(w, ConstantWrench{ext});
+  }
+
+ private:
+  template <class Disturbance>
+  void integrate(const Disturbance& disturbance) noexcept {
+    const double h = params_.dt_s;
     const Derivative k1 = derivative(t_, x_, disturbance);
     const Derivative k2 = derivative(t_ + 0.5 * h, advance(x_, k1, 0.5 * h), disturbance);
     const Derivative k3 = derivative(t_ + 0.5 * h, advance(x_, k2, 0.5 * h), disturbance);
@@ -96,6 +128,7 @@ class QuadrotorSim {
     apply_ground();
   }
 
+ public:
   void step(const model::RotorVector& speed_cmd_radps, const ExternalWrench& w = {}) noexcept {
     step(speed_cmd_radps, ConstantWrench{w});
   }
@@ -142,7 +175,7 @@ class QuadrotorSim {
   Derivative derivative(double t, const RigidBodyState& x, const Disturbance& disturbance) const noexcept {
     const ExternalWrench ext = disturbance(t, x);
     // [tau; u_T], eq. (4), with each rotor's thrust and drag scaled by its effectiveness.
-    const Eigen::Vector4d w = A_eff_ * x.rotor_speed_radps.cwiseAbs2();
+    const Eigen::Vector4d w = wrench_applied_ ? wrench_ : Eigen::Vector4d(A_eff_ * x.rotor_speed_radps.cwiseAbs2());
     const double u_T = w(3);
     Derivative d;
     d.p = x.v;
@@ -175,6 +208,9 @@ class QuadrotorSim {
   SimParams params_;
   Eigen::Matrix4d A_;
   Eigen::Matrix4d A_eff_;  ///< A_ with each rotor's column scaled by its effectiveness
+  Eigen::Matrix4d A_inv_;
+  Eigen::Vector4d wrench_ = Eigen::Vector4d::Zero();  ///< [tau; u_T] of step_wrench
+  bool wrench_applied_ = false;  ///< this step applies wrench_ (ideal actuators)
   double inv_m_ = 1.0;
   model::Inertia J_;
   model::RotorVector rate_up_, rate_down_, speed_min_, speed_max_;
