@@ -1,12 +1,16 @@
 # End of section VI-A, the dynamic APF: the APF force is used directly as the desired
 # velocity, integrated into the desired position and differenced into the desired
 # acceleration, one planner step every T_s = 0.01 s inside the loop. Table II obstacles,
-# k_a = 0.8, k_r = 0.03 (fig. 24), Table III gains, ideal motors as in Simulink.
+# k_a = 0.8, k_r = 0.03 (fig. 24), Table III gains, ideal actuators as in Simulink (u_T and tau
+# applied as commanded). With --set plant.actuators=rotors the ArDrone's rotors fly it and v_d
+# is shaped within the vehicle's acceleration, jerk and snap bounds (mission.limits).
 frame: NED
 name: dynamic_apf
 vehicle:
   layout: x
   mass_kg: 1.52
+plant:
+  actuators: ideal
 controller:           # Table III
   K_p: [70, 70, 70]
   K_v: [6, 6, 6]
@@ -14,8 +18,7 @@ controller:           # Table III
   K_omega: [4, 5.2, 1.8]
 simulator:
   dt_s: 0.001
-  duration_s: 45
-  motor_dynamics: false
+  duration_s: 60
   collision_radius_m: 0.15
 start:
   position_m: [0, 0, 0]

@@ -2,6 +2,9 @@
 # gains of Table IV, the ROS loop rates (outer 100 Hz, inner 1 kHz), and the vehicle as
 # Gazebo had it: 1.6335 kg while the controller is told 1.52 kg. Where the paper lived with
 # the 0.19 m sag, the momentum estimator here compensates it.
+# The paper's "all points" run (figs. 31-32: the repulsion summed over every surface point of
+# each obstacle, k_r = 0.05):
+#   --set mission.apf.repulsion=all_points --set mission.apf.k_r=0.05
 frame: NED
 name: gazebo_offline
 vehicle:

@@ -152,6 +152,9 @@ void read_mission(const Section& m, Scenario& sc) {
   if (m.has("apf")) {
     const Section a = m.child("apf");
     apf = read_apf(a);
+    const std::string rep = a.choice("repulsion", {"nearest", "all_points"}, "nearest");
+    mi.all_points = rep == "all_points";
+    mi.all_points_spacing_m = a.number_or("all_points_spacing_m", mi.all_points_spacing_m, 0.01, 10);
     a.finish();
   } else {
     m.has("apf");
@@ -180,7 +183,34 @@ void read_mission(const Section& m, Scenario& sc) {
   }
   mi.planner_rate_hz = 1.0 / dt;
   mi.waypoint_spacing_s = planner.number_or("waypoint_spacing_s", mi.waypoint_spacing_s, dt, 100);
+  // Where the dynamic planners' reference may go (beyond the paper).
+  mi.dynamic.reference_clearance_m = planner.number_or("reference_clearance_m", 0.3, -kBig, kBig);
+  mi.dynamic.max_lead_m = planner.number_or("max_lead_m", 1.0, 1e-3, kInf);
+  mi.dynamic.hold_when_stuck = planner.boolean_or("hold_when_stuck", true);
+  mi.dynamic.ground_clearance_m =
+      sc.sim.ground_enabled ? planner.number_or("ground_clearance_m", sc.vehicle_radius_m, 0, kBig) : kInf;
   planner.finish();
+  mi.limits_enabled = !sc.ideal_actuators;
+  mi.limits.max_tilt_rad = sc.controller.max_tilt_rad;
+  if (m.has("limits")) {
+    const Section l = m.child("limits");
+    mi.limits_enabled = l.boolean_or("enabled", mi.limits_enabled);
+    mi.limits.thrust_fraction = l.number_or("thrust_fraction", mi.limits.thrust_fraction, 0.05, 1);
+    mi.limits.torque_fraction = l.number_or("torque_fraction", mi.limits.torque_fraction, 0.01, 1);
+    mi.limits.max_acceleration_mps2 = l.number_or("max_acceleration_mps2", 0, 0, 1e3);
+    mi.limits.max_jerk_mps3 = l.number_or("max_jerk_mps3", 0, 0, 1e5);
+    mi.limits.max_snap_mps4 = l.number_or("max_snap_mps4", 0, 0, 1e7);
+    l.finish();
+  } else {
+    m.has("limits");
+  }
+  if (mi.limits_enabled) {
+    try {
+      (void)model::flight_envelope(sc.vehicle, mi.limits);
+    } catch (const std::invalid_argument& e) {
+      m.fail("limits", std::string("limits the vehicle can fly (") + e.what() + ")");
+    }
+  }
   mi.offline.apf = apf;
   mi.offline.dt_s = dt;
   mi.offline.alpha = alpha;
@@ -189,6 +219,8 @@ void read_mission(const Section& m, Scenario& sc) {
   mi.offline.max_time_s = tmax;
   mi.offline.max_iterations = static_cast<std::size_t>(std::ceil(tmax / dt)) + 1;
   mi.offline.stuck = stuck;
+  mi.offline.reference_clearance_m = mi.dynamic.reference_clearance_m;
+  mi.offline.ground_clearance_m = mi.dynamic.ground_clearance_m;
   mi.dynamic.apf = apf;
   mi.dynamic.alpha = alpha;
   mi.dynamic.goal_tolerance_m = mi.goal_tolerance_m;
@@ -358,6 +390,7 @@ Scenario read(const YAML::Node& root, const std::string& file) {
   sc.plant = sc.vehicle;
   if (top.has("plant")) {  // the true vehicle: what `vehicle` says unless overridden here
     const Section p = top.child("plant");
+    sc.ideal_actuators = p.choice("actuators", {"rotors", "ideal"}, "rotors") == "ideal";
     sc.plant = read_vehicle(p, sc.vehicle);
     p.finish();
   }
@@ -373,6 +406,7 @@ Scenario read(const YAML::Node& root, const std::string& file) {
     cp.inner_rate_hz = c.number_or("inner_rate_hz", cp.inner_rate_hz, 1, 1e5);
     cp.max_approach_speed_mps = c.number_or("max_approach_speed_mps", cp.max_approach_speed_mps, 1e-3, 1e3);
     cp.max_velocity_error_mps = c.number_or("max_velocity_error_mps", cp.max_velocity_error_mps, 1e-3, 1e4);
+    cp.max_approach_accel_mps2 = c.number_or("max_approach_accel_mps2", cp.max_approach_accel_mps2, 0, 1e3);
     cp.max_tilt_rad = c.number_or("max_tilt_deg", cp.max_tilt_rad / kDeg, 1, 89) * kDeg;
     c.finish();
   }
@@ -437,6 +471,8 @@ Scenario read(const YAML::Node& root, const std::string& file) {
       r.finish();
       sc.faults.rotors.push_back(rf);
     }
+    if (sc.ideal_actuators && !sc.faults.rotors.empty())
+      fs.fail("rotors", "no rotor faults with plant.actuators: ideal (an ideal plant has no rotors to fail)");
     if (fs.has("state_noise")) {
       const Section n = fs.child("state_noise");
       StateNoise& sn = sc.faults.state_noise;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -14,14 +15,17 @@
 #include "geoflight/math/finite.hpp"
 #include "geoflight/math/so3.hpp"
 #include "geoflight/model/allocation.hpp"
+#include "geoflight/model/flight_envelope.hpp"
 #include "geoflight/planning/apf_planner.hpp"
 #include "geoflight/sim/quadrotor_sim.hpp"
+#include "geoflight/trajectory/feasible_timing.hpp"
 #include "geoflight/trajectory/min_jerk.hpp"
 #include "geoflight/mapping/occupancy_map.hpp"
 #include "geoflight/planning/local_minimum.hpp"
 #include "geoflight/mapping/online_apf.hpp"
 #include "geoflight/sensors/lidar.hpp"
 #include "geoflight/world/obstacle_world.hpp"
+#include "geoflight/world/surface_points.hpp"
 
 namespace geoflight::sim {
 namespace {
@@ -37,6 +41,7 @@ class StepPhase {
  public:
   explicit StepPhase(long long n) : n_(n) {}
   bool first() const noexcept { return phase_ == 0; }     ///< k % n == 0
+  long long index() const noexcept { return phase_; }       ///< k % n
   bool last() const noexcept { return phase_ == n_ - 1; }  ///< (k + 1) % n == 0
   void advance() noexcept { phase_ = phase_ + 1 == n_ ? 0 : phase_ + 1; }
 
@@ -65,11 +70,24 @@ std::vector<std::string> log_columns(bool estimator, bool apf) {
   return c;
 }
 
+/// The offline and dynamic planners' view of the known obstacles: the nearest point of each
+/// (WorldApfSource) or all their surface points (the paper's "all points" mode).
+struct KnownObstacles {
+  const world::WorldApfSource* nearest = nullptr;
+  const world::AllPointsApfSource* all_points = nullptr;
+  void operator()(const Eigen::Vector3d& q, planning::RepulsionAccumulator& acc) const noexcept {
+    if (all_points) (*all_points)(q, acc);
+    else (*nearest)(q, acc);
+  }
+};
+
 /// The planned reference of a mission: a trajectory (waypoints, offline APF) or the dynamic APF.
 struct ReferencePlan {
   std::unique_ptr<trajectory::MinJerkTrajectory> trajectory;
   std::unique_ptr<planning::DynamicApf> dynamic;
   std::unique_ptr<world::WorldApfSource> source;
+  std::unique_ptr<world::AllPointsApfSource> all_points;
+  KnownObstacles known;
   // Online: lidar over the true world, the map it builds, and the map-based repulsion.
   std::unique_ptr<sensors::LidarScanner> lidar;
   std::unique_ptr<mapping::OccupancyMap> map;
@@ -78,6 +96,7 @@ struct ReferencePlan {
   double max_repulsive = 0.0;
   double path_length = 0.0;
   bool planner_stuck = false;
+  trajectory::TimingReport timing;  ///< offline: the re-timing into the flight envelope
 };
 
 }  // namespace
@@ -96,6 +115,9 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
   world::ObstacleWorld world;
   for (const world::Obstacle& o : sc.obstacles) world.add(o);
   const bool has_obstacles = world.size() > 0;
+  const bool ideal = sc.ideal_actuators;
+  std::optional<model::FlightEnvelope> envelope;
+  if (sc.mission.limits_enabled) envelope = model::flight_envelope(sc.vehicle, sc.mission.limits);
 
   ReferencePlan plan;
   if (sc.mission.kind == MissionKind::kWaypoints) {
@@ -110,6 +132,12 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     plan.trajectory = std::make_unique<trajectory::MinJerkTrajectory>(t, p, yaw);
   } else {
     plan.source = std::make_unique<world::WorldApfSource>(world, sc.mission.offline.apf.repulsive, sc.vehicle_radius_m);
+    plan.known.nearest = plan.source.get();
+    if (sc.mission.all_points) {
+      plan.all_points = std::make_unique<world::AllPointsApfSource>(world, sc.mission.offline.apf.repulsive,
+                                                                    sc.vehicle_radius_m, sc.mission.all_points_spacing_m);
+      plan.known.all_points = plan.all_points.get();
+    }
   }
   if (sc.mission.kind == MissionKind::kApfOffline) {
     // The paper's chart, goal after goal; the waypoints of all legs form one trajectory.
@@ -119,10 +147,13 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     Eigen::Vector3d from = sc.start.p;
     double t0 = 0.0;
     for (const Eigen::Vector3d& goal : sc.mission.goals) {
-      const planning::OfflinePlan leg = planner.plan(from, goal, *plan.source);
+      const planning::OfflinePlan leg = planner.plan(from, goal, plan.known);
       plan.max_repulsive = std::max(plan.max_repulsive, leg.max_repulsive_force);
       plan.path_length += leg.path_length_m;
-      if (leg.status != planning::ApfStatus::reached) plan.planner_stuck = true;
+      // A chart that came to rest within the mission's tolerance (a goal inside an obstacle's
+      // eta_0 is an equilibrium a little short of it) has reached that goal: fly on.
+      if (leg.status != planning::ApfStatus::reached && !(leg.final_distance_m < sc.mission.goal_tolerance_m))
+        plan.planner_stuck = true;
       const std::size_t stride = std::max<std::size_t>(
           1, static_cast<std::size_t>(std::lround(sc.mission.waypoint_spacing_s / sc.mission.offline.dt_s)));
       const std::size_t n = leg.waypoints.size();
@@ -143,10 +174,26 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       t = {0.0, 1.0};
       p = {sc.start.p, sc.start.p};
     }
-    plan.trajectory = std::make_unique<trajectory::MinJerkTrajectory>(t, p, std::vector<double>(t.size(), sc.mission.yaw_rad));
+    const std::vector<double> yaw(t.size(), sc.mission.yaw_rad);
+    // Re-timed where the fit through the APF's timing would ask more than the vehicle gives.
+    plan.trajectory = envelope ? std::make_unique<trajectory::MinJerkTrajectory>(
+                                     trajectory::fit_within_envelope(t, p, yaw, sc.vehicle, *envelope, &plan.timing))
+                               : std::make_unique<trajectory::MinJerkTrajectory>(t, p, yaw);
   }
   if (sc.mission.kind == MissionKind::kApfDynamic || sc.mission.kind == MissionKind::kApfOnline) {
-    plan.dynamic = std::make_unique<planning::DynamicApf>(sc.mission.dynamic);
+    planning::DynamicApfParams dp = sc.mission.dynamic;
+    if (envelope) {  // v_d within the vehicle's acceleration, jerk and snap bounds
+      dp.shaper.max_acceleration_mps2 = envelope->max_acceleration_mps2;
+      dp.shaper.max_jerk_mps3 = envelope->max_jerk_mps3;
+      dp.shaper.max_snap_mps4 = envelope->max_snap_mps4;
+      // The command's largest step: the speed limit, or the attraction's cruise speed k_a d.
+      // Unbounded, the repulsion near contact asks thousands of m/s, which a bounded
+      // acceleration turns into a run-away: the command is held to that speed too.
+      const planning::AttractiveParams& att = dp.apf.attractive;
+      if (!std::isfinite(dp.max_speed_mps)) dp.max_speed_mps = att.k_a * att.switch_distance_m;
+      dp.shaper.design_step_mps = dp.max_speed_mps;
+    }
+    plan.dynamic = std::make_unique<planning::DynamicApf>(dp);
     plan.dynamic->reset(sc.start.p, sc.mission.goals.front(), sc.mission.yaw_rad);
   }
   if (sc.mission.kind == MissionKind::kApfOnline) {
@@ -167,6 +214,9 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
   }
   const int planner_every = steps_per(sc.mission.planner_rate_hz, dt);
 
+  // The controller keeps its own command limits (from the rotors) with ideal actuators too: an
+  // unbounded torque from the snap of a raw APF fit (filter off, every waypoint: 1e5 N m)
+  // spins the body faster than any fixed-step integrator follows.
   control::GeometricController ctrl(sc.vehicle, sc.controller);
   const model::Allocator alloc(sc.vehicle);
   QuadrotorSim plant(sc.plant, sc.sim);
@@ -206,6 +256,18 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
   double min_clearance = INFINITY, max_ad_sq = 0.0, max_err_sq = 0.0;  // squares: no sqrt per step
   double control_time_s = 0.0;
   std::size_t goal_index = 0;
+  // The reference's jerk: its own where it has one, else the change of a_d over the period at
+  // which the reference changes (a held, differenced a_d steps once a planner cycle).
+  const bool stepped_reference = plan.dynamic && !envelope;
+  const double dt_ref = stepped_reference ? planner_every * dt : dt;
+  double max_jerk_sq = 0.0;
+  double stuck_at_s = -1.0;
+  Eigen::Vector3d stuck_where = Eigen::Vector3d::Zero();
+  long long thrust_saturated_cycles = 0, torque_saturated_cycles = 0;
+  // Ground contact after lift-off, away from a goal on the ground (take-off and landing).
+  bool airborne = false, was_in_contact = false;
+  int ground_touches = 0;
+  double first_touch_s = -1.0;
   std::string end_status;
 
   trajectory::FlatReference ref;
@@ -280,35 +342,41 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     const RigidBodyState& x = noisy ? measured : truth;
 
     // 1. Reference.
+    const Eigen::Vector3d a_prev = ref.a;
     if (plan.trajectory) {
       ref = plan.trajectory->evaluate(t);
-    } else if (planner_phase.first()) {
-      const double dt_plan = planner_every * dt;
-      const Eigen::Vector3d q = plan.dynamic->state().p_d;
-      const auto p0 = Clock::now();
-      const planning::DesiredState& d =
-          !plan.online ? plan.dynamic->step(q, dt_plan, *plan.source)
-          : sc.mission.online.escape
-              ? (plan.online->update(q, dt_plan), plan.escape->update(q, plan.dynamic->goal(), dt_plan),
-                 plan.dynamic->step(q, dt_plan, *plan.escape))
-              : (plan.online->update(q, dt_plan), plan.dynamic->step(q, dt_plan, *plan.online));
-      if (plan.online) {
-        apf_time_s += std::chrono::duration<double>(Clock::now() - p0).count();
-        ++apf_cycles;
+    } else {
+      if (planner_phase.first()) {
+        const double dt_plan = planner_every * dt;
+        const Eigen::Vector3d q = plan.dynamic->apf_point();  // the APF's own point (the paper's p_d)
+        const auto p0 = Clock::now();
+        if (plan.online) plan.online->update(q, dt_plan);
+        if (plan.escape && sc.mission.online.escape) {
+          plan.escape->update(q, plan.dynamic->goal(), dt_plan);
+          if (plan.escape->core().state() == planning::EscapeState::kGaveUp &&
+              plan.dynamic->state().status != planning::ApfStatus::stuck)
+            plan.dynamic->set_stuck();
+        }
+        const planning::DesiredState& d =
+            !plan.online ? plan.dynamic->step(q, dt_plan, plan.known, 0.0, &x.p)
+            : sc.mission.online.escape ? plan.dynamic->step(q, dt_plan, *plan.escape, 0.0, &x.p)
+                                       : plan.dynamic->step(q, dt_plan, *plan.online, 0.0, &x.p);
+        if (plan.online) {
+          apf_time_s += std::chrono::duration<double>(Clock::now() - p0).count();
+          ++apf_cycles;
+        }
+        last_force = d.force;
+        plan.max_repulsive = std::max(plan.max_repulsive, d.force.repulsive.norm());
+        if (d.status == planning::ApfStatus::stuck && !plan.planner_stuck) {
+          plan.planner_stuck = true;
+          stuck_at_s = t;
+          stuck_where = d.p_d;
+        }
       }
-      ref.p = d.p_d;
-      ref.v = d.v_d;
-      ref.a = d.a_d;
-      ref.j.setZero();
-      ref.s.setZero();
-      ref.yaw = d.yaw_rad;
-      ref.yaw_rate = d.yaw_rate_radps;
-      ref.yaw_acc = 0.0;
-      last_force = d.force;
-      plan.max_repulsive = std::max(plan.max_repulsive, d.force.repulsive.norm());
-      if (d.status == planning::ApfStatus::stuck) plan.planner_stuck = true;
+      ref = plan.dynamic->reference_at(planner_phase.index() * dt);
     }
     max_ad_sq = std::max(max_ad_sq, ref.a.squaredNorm());
+    if (k > 0) max_jerk_sq = std::max({max_jerk_sq, ref.j.squaredNorm(), (ref.a - a_prev).squaredNorm() / (dt_ref * dt_ref)});
 
     // 1b. Lidar and map (online missions): the scan is cast from the true pose.
     if (plan.lidar && t >= next_scan_s - 1e-12) {
@@ -335,20 +403,42 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       const auto c0 = timed ? Clock::now() : Clock::time_point{};
       const control::ControllerOutput& out =
           outer_phase.first() ? ctrl.update(x, ref) : ctrl.update_inner(x);
-      cmd = alloc.allocate(out.wrench);
+      if (ideal) {
+        cmd.achieved = out.wrench;
+      } else {
+        cmd = alloc.allocate(out.wrench);
+        ctrl.set_achieved_thrust(cmd.achieved.u_T_N);  // e_p'' with the thrust the rotors give
+      }
       if (timed) {
         control_time_s += std::chrono::duration<double>(Clock::now() - c0).count();
         ++timed_cycles;
       }
       ++control_cycles;
       saturated_cycles += cmd.saturated();
+      thrust_saturated_cycles += cmd.thrust_limited;
+      torque_saturated_cycles += cmd.roll_pitch_limited || cmd.yaw_limited;
       s.max_thrust_N = std::max(s.max_thrust_N, out.wrench.u_T_N);
     }
 
     // 3. Plant.
     const Eigen::Vector3d x_p = truth.p;
-    plant.step(cmd.speed_radps, disturbance);
+    if (ideal) plant.step_wrench(cmd.achieved, disturbance);
+    else plant.step(cmd.speed_radps, disturbance);
     const RigidBodyState& xn = plant.state();
+    if (plant.in_ground_contact()) {
+      if (airborne && !was_in_contact) {
+        const Eigen::Vector3d& g = sc.mission.goals[std::min(goal_index, sc.mission.goals.size() - 1)];
+        const bool landing = g.z() > -sc.mission.goal_tolerance_m &&
+                             (xn.p - g).head<2>().norm() < std::max(1.0, sc.mission.goal_tolerance_m);
+        if (!landing) {
+          ++ground_touches;
+          if (first_touch_s < 0.0) first_touch_s = t + dt;
+        }
+      }
+    } else {
+      airborne = true;
+    }
+    was_in_contact = plant.in_ground_contact();
 
     // 4. Estimator on the new measurement, with the wrench the rotors actually gave. On the
     // ground the contact force would read as a disturbance: the estimator restarts from each
@@ -367,7 +457,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
         in.omega_body_radps += noise.rate_bias_radps + randn3(noise.rate_sigma_radps);
         in.R_body_to_world = xn.R * math::exp_so3(randn3(noise.attitude_sigma_rad));
       }
-      const model::Wrench w = alloc.wrench_from_speeds(xn.rotor_speed_radps);
+      const model::Wrench w = ideal ? cmd.achieved : alloc.wrench_from_speeds(xn.rotor_speed_radps);
       in.thrust_N = w.u_T_N;
       in.torque_body_Nm = w.tau_Nm;
       estimator->step(in, dt * inner_every);
@@ -439,7 +529,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       if (apf_mission) {
         if (plan.trajectory) {  // offline: the force field at the vehicle, for the plots
           last_force = planning::total_force(xn.p, sc.mission.goals[std::min(goal_index, sc.mission.goals.size() - 1)],
-                                             sc.mission.offline.apf, *plan.source);
+                                             sc.mission.offline.apf, plan.known);
         }
         put3(last_force.attractive);
         put3(last_force.repulsive);
@@ -459,6 +549,14 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
   s.rms_position_error_m = err_samples ? std::sqrt(err_sq_sum / err_samples) : 0.0;
   s.steady_state_position_error_m = tail_samples ? std::sqrt(tail_err_sq / tail_samples) : s.rms_position_error_m;
   s.saturated_fraction = control_cycles ? static_cast<double>(saturated_cycles) / control_cycles : 0.0;
+  s.thrust_saturated_fraction = control_cycles ? static_cast<double>(thrust_saturated_cycles) / control_cycles : 0.0;
+  s.torque_saturated_fraction = control_cycles ? static_cast<double>(torque_saturated_cycles) / control_cycles : 0.0;
+  s.max_desired_jerk_mps3 = std::sqrt(max_jerk_sq);
+  s.ground_touches = ground_touches;
+  s.actuators = ideal ? "ideal" : "rotors";
+  if (plan.dynamic) s.reference_guard_cycles = plan.dynamic->guard_cycles();
+  if (sc.mission.kind == MissionKind::kApfOffline && envelope) s.retimed_duration_factor = plan.timing.duration_before_s > 0.0
+      ? plan.timing.duration_after_s / plan.timing.duration_before_s : 1.0;
   s.control_step_us = timed_cycles ? 1e6 * control_time_s / timed_cycles : 0.0;
   s.max_attitude_error_rad = std::acos(std::clamp(min_attitude_cos, -1.0, 1.0));
   if (has_obstacles) s.min_clearance_m = std::isfinite(min_clearance) ? min_clearance : 0.0;
@@ -496,12 +594,23 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       why << "the state left the finite range at t = " << s.sim_time_s << " s";
     } else if (s.status == "stuck") {
       why << "the APF planner stalled in a local minimum before goal " << s.goals_reached + 1;
+      if (stuck_at_s >= 0.0) {
+        why << " at t = " << stuck_at_s << " s";
+        if (sc.mission.dynamic.hold_when_stuck)
+          why << " and held the reference at (" << stuck_where.x() << ", " << stuck_where.y() << ", " << stuck_where.z()
+              << ")";
+        if (plan.escape && plan.escape->core().state() == planning::EscapeState::kGaveUp) why << "; the escape gave up";
+        else if (plan.escape && !sc.mission.online.escape) why << "; the escape is disabled";
+      }
     } else {
       why << "goal " << std::min(s.goals_reached + 1, s.goals_total) << " of " << s.goals_total
           << " not held within " << sc.mission.goal_tolerance_m << " m by the end (final error "
           << s.final_position_error_m << " m)";
     }
     if (s.saturated_fraction > 0.01) why << "; rotor limits hit in " << 100.0 * s.saturated_fraction << " % of control cycles";
+    if (ground_touches > 0)
+      why << "; touched the ground " << ground_touches << (ground_touches == 1 ? " time" : " times") << " after take-off (first at t = "
+          << first_touch_s << " s)";
     for (const auto& f : sc.faults.rotors)
       why << "; rotor " << f.rotor + 1 << " at " << 100.0 * f.effectiveness << " % from " << f.start_s << " s";
     if (noisy) why << "; state noise on the controller's inputs";
@@ -562,6 +671,13 @@ std::string Summary::to_json() const {
   kv("path_length_m", opt(path_length_m));
   kv("time_to_goal_s", opt(time_to_goal_s));
   kv("max_desired_acceleration_mps2", opt(max_desired_acceleration_mps2));
+  kv("max_desired_jerk_mps3", num(max_desired_jerk_mps3));
+  kv("thrust_saturated_fraction", num(thrust_saturated_fraction));
+  kv("torque_saturated_fraction", num(torque_saturated_fraction));
+  kv("ground_touches", std::to_string(ground_touches));
+  kv("actuators", quoted(actuators));
+  kv("retimed_duration_factor", opt(retimed_duration_factor));
+  kv("reference_guard_cycles", reference_guard_cycles ? std::to_string(*reference_guard_cycles) : "null");
   kv("occupied_voxels", occupied_voxels ? std::to_string(*occupied_voxels) : "null");
   kv("local_minima_escaped", local_minima_escaped ? std::to_string(*local_minima_escaped) : "null");
   kv("lidar_scan_us", opt(lidar_scan_us));

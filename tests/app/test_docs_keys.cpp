@@ -147,6 +147,8 @@ mission:
     max_time_s: 100
     filter: {mode: quadratic, alpha0: 5e-7, rate_per_s: 500, alpha_min: 5e-7, alpha_max: 0.5}
     stuck: {min_force: 0.001, force_hold_s: 0.5, window_s: 10, min_progress_m: 0.05, active_beyond_m: 1}
+  limits: {enabled: true, thrust_fraction: 0.8, torque_fraction: 0.5, max_acceleration_mps2: 2,
+           max_jerk_mps3: 10, max_snap_mps4: 40}
 obstacles:
   - {name: c, type: cylinder, center_m: [4.5, 5], radius_m: 0.3, height_m: 10, base_z_m: 0,
      apf: {k_r: 0.5, eta0_m: 2, gamma: 2}}

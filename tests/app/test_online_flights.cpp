@@ -11,6 +11,7 @@
 
 #include "geoflight/scenario/scenario.hpp"
 #include "geoflight/sim/runner.hpp"
+#include "log_table.hpp"
 
 using namespace geoflight;
 
@@ -41,12 +42,26 @@ TEST(OnlineFlights, CityMissionReachesAllFourGoalsInOrder) {
   for (const auto& v : r.map_voxels) ASSERT_LT(v.z(), -0.15 + 0.05 + 1e-9);  // no ground voxel
 }
 
-TEST(OnlineFlights, WithoutTheEscapeTheCityStallsAsInThePaper) {
-  const sim::RunResult r = sim::run(scenario::load_scenario(data("city.yaml"), {"mission.escape.enabled=false"}),
-                                    sim::RunOptions{90.0, {}});
-  EXPECT_NE(r.summary.status, "success");
-  EXPECT_EQ(r.summary.goals_reached, 3);  // (0,0), (20,-15), (20,-13); never (30,-13)
-  EXPECT_EQ(r.summary.collisions, 0);
+// Flown for the scenario's whole 150 s: the stalled planner holds a safe position instead of
+// sliding up the gas station's wall into it (it collided at 99.87 s before the hold).
+TEST(OnlineFlights, WithoutTheEscapeTheCityStallsAsInThePaperAndHolds) {
+  const scenario::Scenario sc = scenario::load_scenario(data("city.yaml"), {"mission.escape.enabled=false"});
+  const sim::RunResult r = sim::run(sc);
+  const sim::Summary& s = r.summary;
+  EXPECT_EQ(s.status, "stuck") << s.status_detail;
+  EXPECT_EQ(s.goals_reached, 3);  // (0,0), (20,-15), (20,-13); never (30,-13)
+  EXPECT_EQ(s.collisions, 0);
+  EXPECT_NEAR(s.sim_time_s, sc.duration_s, 1e-9);
+  EXPECT_NE(s.status_detail.find("held the reference at"), std::string::npos) << s.status_detail;
+  EXPECT_GE(*s.min_clearance_m, 0.3);
+  EXPECT_EQ(s.ground_touches, 0);
+  // Held: the reference barely moves over the last 20 s.
+  const test::LogTable log(r.log);
+  const std::size_t px = log.column("pd_x_m"), py = log.column("pd_y_m"), pz = log.column("pd_z_m");
+  const std::size_t n = log.rows(), from = n - 2000;
+  const Eigen::Vector3d last(log.at(n - 1, px), log.at(n - 1, py), log.at(n - 1, pz));
+  for (std::size_t i = from; i < n; ++i)
+    ASSERT_LT((Eigen::Vector3d(log.at(i, px), log.at(i, py), log.at(i, pz)) - last).norm(), 0.02) << "row " << i;
 }
 
 TEST(OnlineFlights, GazeboOnlineReachesTheGoal) {

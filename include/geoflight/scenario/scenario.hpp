@@ -11,6 +11,7 @@
 
 #include "geoflight/control/geometric_controller.hpp"
 #include "geoflight/mapping/occupancy_map.hpp"
+#include "geoflight/model/flight_envelope.hpp"
 #include "geoflight/model/quadrotor.hpp"
 #include "geoflight/planning/apf_planner.hpp"
 #include "geoflight/planning/local_minimum.hpp"
@@ -66,6 +67,15 @@ struct Mission {
   /// |e| = 1, the edge of each range of influence) that a fit through every 10 ms waypoint
   /// turns into acceleration steps; a sparser fit smooths them.
   double waypoint_spacing_s = 0.5;
+  /// What the references may ask of the vehicle (mission.limits): the offline trajectory is
+  /// re-timed into it and the dynamic planners' v_d shaped within it. On by default for the
+  /// rotor plant, off for ideal actuators (the paper's unsaturated Simulink runs).
+  bool limits_enabled = true;
+  model::FlightEnvelopeParams limits;
+  /// APF repulsion per obstacle: from its nearest point (the default), or summed over points
+  /// sampled on its whole surface (the paper's "all points", section VII-A, figs. 31-32).
+  bool all_points = false;
+  double all_points_spacing_m = 0.1;  ///< surface sampling of the all-points mode
 };
 
 struct EstimatorSettings {
@@ -114,6 +124,9 @@ struct Scenario {
   std::string source_file;
   model::QuadrotorParams vehicle;  ///< what the controller is told
   model::QuadrotorParams plant;    ///< what the simulator flies (e.g. a heavier true mass)
+  /// plant.actuators: ideal: the wrench is applied as commanded (no rotor limits, no motor
+  /// lag; the paper's Simulink); rotors (default): the plant's rotors produce it.
+  bool ideal_actuators = false;
   control::ControllerParams controller;
   sim::SimParams sim;
   double duration_s = 20.0;

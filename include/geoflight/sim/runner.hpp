@@ -39,6 +39,13 @@ struct Summary {
   std::optional<double> path_length_m;        ///< planned path (APF missions)
   std::optional<double> time_to_goal_s;       ///< when the last goal was first reached
   std::optional<double> max_desired_acceleration_mps2;  ///< peak |a_d| of the reference
+  double max_desired_jerk_mps3 = 0.0;         ///< peak |j_d| (a_d differenced where it steps)
+  double thrust_saturated_fraction = 0.0;     ///< control cycles with the total thrust limited
+  double torque_saturated_fraction = 0.0;     ///< control cycles with a torque axis limited
+  int ground_touches = 0;                     ///< touch-downs after take-off, landings excepted
+  std::string actuators = "rotors";           ///< rotors or ideal (plant.actuators)
+  std::optional<double> retimed_duration_factor;    ///< offline: duration after / before the re-timing
+  std::optional<long long> reference_guard_cycles;  ///< dynamic planners: cycles the clearance or ground guard acted
   double control_step_us = 0.0;               ///< mean wall time of controller + allocation
   std::optional<long long> occupied_voxels;   ///< online missions: the map at the end
   std::optional<int> local_minima_escaped;    ///< online missions with the escape

@@ -1,0 +1,39 @@
+#pragma once
+// A flight's log.csv read back into numbers, for tests: column by name, value by row.
+
+#include <cstddef>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "geoflight/io/csv_log.hpp"
+
+namespace geoflight::test {
+
+class LogTable {
+ public:
+  explicit LogTable(const io::CsvLog& log) : columns_(log.columns()) {
+    std::istringstream in{std::string(log.text())};
+    std::string line;
+    std::getline(in, line);  // header
+    while (std::getline(in, line)) {
+      std::stringstream ss(line);
+      for (std::string cell; std::getline(ss, cell, ',');) values_.push_back(std::stod(cell));
+    }
+  }
+
+  std::size_t rows() const noexcept { return columns_.empty() ? 0 : values_.size() / columns_.size(); }
+  std::size_t column(const std::string& name) const {
+    for (std::size_t i = 0; i < columns_.size(); ++i)
+      if (columns_[i] == name) return i;
+    throw std::out_of_range("log has no column " + name);
+  }
+  double at(std::size_t row, std::size_t col) const { return values_.at(row * columns_.size() + col); }
+
+ private:
+  std::vector<std::string> columns_;
+  std::vector<double> values_;
+};
+
+}  // namespace geoflight::test
