@@ -449,5 +449,5 @@ TEST(GeneratedWorldFlights, CitiesAndForestsOnlineAndOfflineWithoutCollisionReac
   std::string all_failures;
   for (const auto& f : failures) all_failures += f + "\n";
   EXPECT_EQ(collisions, 0) << all_failures;
-  EXPECT_GE(share, 0.95) << all_failures;
+  EXPECT_GE(share, 0.95) << (collisions ? std::string("(the failures are listed above)") : all_failures);
 }
