@@ -2,7 +2,7 @@
 // through cities and forests, online (lidar -> OctoMap -> APF) and offline (the APF chart),
 // with zero collisions and at least 95 % of all goals reached.
 //
-// GEOFLIGHT_GENERATED_WORLDS=N flies N worlds instead of the default (24; 4 in a build with
+// GEOFLIGHT_GENERATED_WORLDS=N flies N worlds (0 skips) instead of the default (24; 4 in a build with
 // AddressSanitizer, detected from the compiler's own macro, since the sanitizer build defines
 // none of ours). GEOFLIGHT_GENERATED_WORLDS_SEED=S starts the seeds at S instead of 1.
 
@@ -406,7 +406,7 @@ TEST(GeneratedWorlds, BadParametersAreRejected) {
 TEST(GeneratedWorldFlights, CitiesAndForestsOnlineAndOfflineWithoutCollisionReachNinetyFivePercentOfGoals) {
   const long flights = env_or("GEOFLIGHT_GENERATED_WORLDS", kDefaultFlights);
   const auto first_seed = static_cast<std::uint64_t>(env_or("GEOFLIGHT_GENERATED_WORLDS_SEED", 1));
-  ASSERT_GT(flights, 0);
+  if (flights == 0) GTEST_SKIP() << "GEOFLIGHT_GENERATED_WORLDS=0";
   int collisions = 0, reached = 0, total = 0, successes = 0;
   std::vector<std::string> failures;
   const auto t0 = std::chrono::steady_clock::now();
