@@ -153,6 +153,24 @@ class OfflineApfPlanner {
 
   const OfflinePlannerParams& params() const noexcept { return p_; }
 
+ private:
+  /// Every point of the segment a -> b (every 2 cm) is outside the obstacles and, when the
+  /// clearance guard is on, at least reference_clearance_m from them.
+  template <class Source>
+  bool segment_clear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Source&& source) const {
+    const double floor = std::isfinite(p_.reference_clearance_m) ? p_.reference_clearance_m : 0.0;
+    const int n = 1 + static_cast<int>(std::ceil((b - a).norm() / 0.02));
+    for (int i = 0; i <= n; ++i) {
+      const Eigen::Vector3d x = a + (b - a) * (static_cast<double>(i) / n);
+      RepulsionAccumulator acc(x, p_.apf.eta_min_m);
+      source(x, acc);
+      if (acc.inside() || acc.min_eta_m() < floor) return false;
+    }
+    return true;
+  }
+
+ public:
+
   /// Runs the chart of VI-A from start to goal. Allocates the waypoint list (it is offline).
   template <class Source>
   OfflinePlan plan(const Eigen::Vector3d& start, const Eigen::Vector3d& goal, Source&& source) const {
@@ -204,7 +222,16 @@ class OfflineApfPlanner {
       // on until max_time: the chart stops and reports how far from the goal it came to rest.
       settled_for = v.norm() < 1e-4 ? settled_for + 1 : 0;
       if (dist <= p_.stuck.active_beyond_m && settled_for * p_.dt_s >= p_.stuck.force_hold_s) {
-        out.status = ApfStatus::stuck;
+        // The goal is the user's, the equilibrium the field's: join them by a straight segment
+        // when it keeps the clearance (sampled every 2 cm), flown at half the attraction's speed.
+        out.status = segment_clear(q, goal, source) ? ApfStatus::reached : ApfStatus::stuck;
+        if (out.status == ApfStatus::reached) {
+          const double speed = 0.5 * std::min(p_.max_speed_mps, p_.apf.attractive.k_a * p_.apf.attractive.switch_distance_m);
+          t += std::max(p_.dt_s, dist / speed);
+          out.path_length_m += dist;
+          q = goal;
+          out.waypoints.push_back({t, q, Eigen::Vector3d::Zero()});
+        }
         break;
       }
       if (t >= p_.max_time_s) {
