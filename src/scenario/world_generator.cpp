@@ -211,14 +211,19 @@ world::Obstacle draw_obstacle(Draw& d, const WorldGeneratorParams& p, const std:
   const Eigen::Vector2d xy(d.uniform(-0.5 * p.extent_m, 0.5 * p.extent_m),
                            d.uniform(-0.5 * p.extent_m, 0.5 * p.extent_m));
   world::Obstacle o;
-  if (p.kind == WorldKind::kForest) {
+  // A vertical cylinder standing on the ground at xy (a tree or a tower).
+  auto cylinder = [&](double radius_m, double height_m, const char* kind) {
     world::CylinderSpec c;
     c.x_m = xy.x();
     c.y_m = xy.y();
-    c.radius_m = d.uniform(p.tree_radius_min_m, p.tree_radius_max_m);
-    c.height_m = height(p.tree_height_min_m, p.tree_height_max_m);
+    c.radius_m = radius_m;
+    c.height_m = height_m;
     o.shape = c;
-    o.name = "tree_" + std::to_string(index);
+    o.name = kind + std::to_string(index);
+  };
+  if (p.kind == WorldKind::kForest) {
+    const double r = d.uniform(p.tree_radius_min_m, p.tree_radius_max_m);
+    cylinder(r, height(p.tree_height_min_m, p.tree_height_max_m), "tree_");
     return o;
   }
   const double u = d.unit();
@@ -231,13 +236,8 @@ world::Obstacle draw_obstacle(Draw& d, const WorldGeneratorParams& p, const std:
     o.shape = b;
     o.name = "box_" + std::to_string(index);
   } else if (u < p.city_box_share + p.city_cylinder_share) {
-    world::CylinderSpec c;
-    c.x_m = xy.x();
-    c.y_m = xy.y();
-    c.radius_m = d.uniform(p.city_cylinder_radius_min_m, p.city_cylinder_radius_max_m);
-    c.height_m = height(p.building_height_min_m, p.building_height_max_m);
-    o.shape = c;
-    o.name = "tower_" + std::to_string(index);
+    const double r = d.uniform(p.city_cylinder_radius_min_m, p.city_cylinder_radius_max_m);
+    cylinder(r, height(p.building_height_min_m, p.building_height_max_m), "tower_");
   } else {
     const MeshModel& m = models[static_cast<std::size_t>(d.integer(0, static_cast<int>(models.size()) - 1))];
     world::MeshPose pose;

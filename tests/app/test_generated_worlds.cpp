@@ -109,6 +109,19 @@ const std::vector<std::pair<WorldKind, MissionKind>>& all_kinds() {
   return k;
 }
 
+/// f(params, scenario) for seeds 1..10 of every kind and mission, each under a SCOPED_TRACE.
+template <class F>
+void for_each_world(F&& f) {
+  for (const auto& [kind, mission] : all_kinds()) {
+    const WorldGeneratorParams p = params(kind, mission);
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      const scenario::Scenario sc = scenario::generate_world(p, seed);
+      SCOPED_TRACE(sc.name);
+      f(p, sc);
+    }
+  }
+}
+
 /// log.csv read back by column name.
 class Log {
  public:
@@ -224,11 +237,8 @@ TEST(GeneratedWorlds, SameSeedGivesTheSameWorldAnotherSeedAnother) {
 }
 
 TEST(GeneratedWorlds, StartAndGoalsLieInFreeSpaceWithinTheExtent) {
-  for (const auto& [kind, mission] : all_kinds()) {
-    const WorldGeneratorParams p = params(kind, mission);
-    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-      const scenario::Scenario sc = scenario::generate_world(p, seed);
-      SCOPED_TRACE(sc.name);
+  for_each_world([](const WorldGeneratorParams& p, const scenario::Scenario& sc) {
+    {
       world::ObstacleWorld w;
       for (const auto& o : sc.obstacles) w.add(o);
       const double r = sc.vehicle_radius_m;
@@ -249,7 +259,7 @@ TEST(GeneratedWorlds, StartAndGoalsLieInFreeSpaceWithinTheExtent) {
       }
       EXPECT_LE(sc.start.p.head<2>().cwiseAbs().maxCoeff(), 0.5 * p.extent_m);
     }
-  }
+  });
 }
 
 TEST(GeneratedWorlds, TheGridConnectsEveryLegAndTheDurationCoversIt) {
@@ -325,11 +335,9 @@ TEST(GeneratedWorlds, TheGridSeesAWallThatCutsTheWorldAndAGoalInsideAnObstacle) 
 
 TEST(GeneratedWorlds, ObstaclesLoadIntoTheObstacleWorldStandOnTheGroundAndRiseAboveTheFlightBand) {
   int meshes = 0, boxes = 0, city_cylinders = 0;
-  for (const auto& [kind, mission] : all_kinds()) {
-    const WorldGeneratorParams p = params(kind, mission);
-    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-      const scenario::Scenario sc = scenario::generate_world(p, seed);
-      SCOPED_TRACE(sc.name);
+  for_each_world([&](const WorldGeneratorParams& p, const scenario::Scenario& sc) {
+    const WorldKind kind = p.kind;
+    {
       world::ObstacleWorld w;
       for (const auto& o : sc.obstacles) ASSERT_NO_THROW(w.add(o)) << o.name;
       EXPECT_EQ(w.size(), sc.obstacles.size());
@@ -353,7 +361,7 @@ TEST(GeneratedWorlds, ObstaclesLoadIntoTheObstacleWorldStandOnTheGroundAndRiseAb
         }
       }
     }
-  }
+  });
   EXPECT_GT(meshes, 10);
   EXPECT_GT(boxes, 10);
   EXPECT_GT(city_cylinders, 5);

@@ -9,20 +9,12 @@
 #include "geoflight/math/so3.hpp"
 #include "geoflight/model/allocation.hpp"
 #include "geoflight/sim/quadrotor_sim.hpp"
+#include "fixtures.hpp"
 
 using namespace geoflight;
 
 namespace {
-// Table III of the paper.
-control::GeometricGains table3() {
-  control::GeometricGains g;
-  g.K_p = Eigen::Vector3d(70, 70, 70);
-  g.K_v = Eigen::Vector3d(6, 6, 6);
-  g.K_R = Eigen::Vector3d(10, 10, 1.5);
-  g.K_omega = Eigen::Vector3d(4, 5.2, 1.8);
-  return g;
-}
-
+using test::table3;
 /// A closed loop with the plant, the controller and the allocator, at 1 kHz.
 struct Loop {
   model::QuadrotorParams vehicle;

@@ -17,17 +17,16 @@
 #include "geoflight/model/flight_envelope.hpp"
 #include "geoflight/model/quadrotor.hpp"
 #include "geoflight/trajectory/feasible_timing.hpp"
+#include "fixtures.hpp"
 
 namespace gt = geoflight::trajectory;
 namespace gm = geoflight::model;
 namespace gc = geoflight::control;
 
 namespace {
+using geoflight::test::Waypoints;
+using geoflight::test::random_waypoints;
 
-struct Waypoints {
-  std::vector<double> t, yaw;
-  std::vector<Eigen::Vector3d> p;
-};
 
 /// The worst demand of a trajectory over a 1 ms sampling, each as a ratio to its bound (<= 1:
 /// met), the rotors' as the largest excess of w^2 beyond [w_min^2, w_max^2] over w_max^2.
@@ -85,21 +84,6 @@ Waypoints paper_like(int hold = 0) {
     w.p.push_back(goal);
   }
   w.yaw.assign(w.t.size(), 0.3);
-  return w;
-}
-
-/// Random waypoints in a 6 m box, 0.3 .. 2 s apart, yaw steps below pi.
-Waypoints random_waypoints(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0), dt(0.3, 2.0);
-  Waypoints w;
-  double t = 1.0;
-  for (int k = 0; k < n; ++k) {
-    w.t.push_back(t);
-    w.p.push_back(3.0 * Eigen::Vector3d(u(rng), u(rng), u(rng)));
-    w.yaw.push_back(1.2 * u(rng));
-    t += dt(rng);
-  }
   return w;
 }
 

@@ -9,31 +9,13 @@
 #include <vector>
 
 #include "geoflight/trajectory/min_jerk.hpp"
+#include "fixtures.hpp"
 
 namespace gt = geoflight::trajectory;
 
 namespace {
-
-struct Waypoints {
-  std::vector<double> t;
-  std::vector<Eigen::Vector3d> p;
-  std::vector<double> yaw;
-};
-
-// Random waypoints with uneven spacing (0.3 .. 2 s) and uneven steps.
-Waypoints random_waypoints(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0), dt(0.3, 2.0);
-  Waypoints w;
-  double t = 1.0;
-  for (int k = 0; k < n; ++k) {
-    w.t.push_back(t);
-    w.p.push_back(3.0 * Eigen::Vector3d(u(rng), u(rng), u(rng)));
-    w.yaw.push_back(1.2 * u(rng));  // steps below pi
-    t += dt(rng);
-  }
-  return w;
-}
+using geoflight::test::Waypoints;
+using geoflight::test::random_waypoints;
 
 double scale_of(const gt::MinJerkTrajectory& traj, int derivative) {
   double m = 1e-12;

@@ -1,0 +1,43 @@
+#pragma once
+// Fixtures the core tests share: the paper's Table III gains and random timed waypoints.
+
+#include <Eigen/Core>
+#include <random>
+#include <vector>
+
+#include "geoflight/control/geometric_controller.hpp"
+
+namespace geoflight::test {
+
+/// Table III of the paper.
+inline control::GeometricGains table3() {
+  control::GeometricGains g;
+  g.K_p = Eigen::Vector3d(70, 70, 70);
+  g.K_v = Eigen::Vector3d(6, 6, 6);
+  g.K_R = Eigen::Vector3d(10, 10, 1.5);
+  g.K_omega = Eigen::Vector3d(4, 5.2, 1.8);
+  return g;
+}
+
+struct Waypoints {
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> p;
+  std::vector<double> yaw;
+};
+
+/// n waypoints in a 6 m box, 0.3 .. 2 s apart (uneven), yaw steps below pi.
+inline Waypoints random_waypoints(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), dt(0.3, 2.0);
+  Waypoints w;
+  double t = 1.0;
+  for (int k = 0; k < n; ++k) {
+    w.t.push_back(t);
+    w.p.push_back(3.0 * Eigen::Vector3d(u(rng), u(rng), u(rng)));
+    w.yaw.push_back(1.2 * u(rng));
+    t += dt(rng);
+  }
+  return w;
+}
+
+}  // namespace geoflight::test
