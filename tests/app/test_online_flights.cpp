@@ -36,6 +36,12 @@ TEST(OnlineFlights, CityMissionReachesAllFourGoalsInOrder) {
   EXPECT_GE(*s.min_clearance_m, 0.3);
   ASSERT_TRUE(s.local_minima_escaped.has_value());
   EXPECT_GE(*s.local_minima_escaped, 1);  // the gas station's local minimum, escaped
+  // The shaped reference: no v_d steps at the start, the goal switches or the escape's vortex.
+  ASSERT_TRUE(s.max_desired_acceleration_mps2.has_value());
+  EXPECT_LE(*s.max_desired_acceleration_mps2, 6.0);
+  EXPECT_LE(s.max_desired_jerk_mps3, 60.0);
+  EXPECT_LT(s.saturated_fraction, 0.05);
+  EXPECT_EQ(s.ground_touches, 0);
   ASSERT_TRUE(s.occupied_voxels.has_value());
   EXPECT_GT(*s.occupied_voxels, 1000);
   EXPECT_EQ(static_cast<long long>(r.map_voxels.size()), *s.occupied_voxels);
