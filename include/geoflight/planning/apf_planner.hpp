@@ -100,6 +100,36 @@ class StuckMonitor {
   double low_force_since_s_ = -1.0;
 };
 
+// ---- where a planned point may not go (shared by both planners) ---------------------------
+
+namespace detail {
+
+/// Removes the part of the step v that heads into the obstacles (against the repulsion).
+/// True when it acted.
+inline bool remove_inward(Eigen::Vector3d& v, const Eigen::Vector3d& repulsion) noexcept {
+  const double n = repulsion.norm();
+  if (!(n > 0.0) || !std::isfinite(n)) return false;
+  const double inward = -v.dot(repulsion) / n;
+  if (!(inward > 0.0)) return false;
+  v += (inward / n) * repulsion;
+  return true;
+}
+
+/// The ground as an obstacle: once a point has climbed above ground_clearance_m (`armed`), it is
+/// kept there (NED: z <= -ground_clearance_m) unless the goal itself is lower (a landing).
+/// Infinite clearance: no ground. True when it acted.
+inline bool keep_above_ground(Eigen::Vector3d& p, const Eigen::Vector3d& goal, double ground_clearance_m,
+                              bool& armed) noexcept {
+  if (!std::isfinite(ground_clearance_m)) return false;
+  const double floor_z = -ground_clearance_m;
+  if (p.z() <= floor_z) armed = true;
+  if (!armed || goal.z() > floor_z || !(p.z() > floor_z)) return false;
+  p.z() = floor_z;
+  return true;
+}
+
+}  // namespace detail
+
 // ---- offline planner ---------------------------------------------------------------------
 
 struct OfflinePlannerParams {
@@ -193,17 +223,9 @@ class OfflineApfPlanner {
       Eigen::Vector3d v = filter.update(F.total, t);  // eq. (30)
       const double speed = v.norm();
       if (speed > p_.max_speed_mps) v *= p_.max_speed_mps / speed;
-      if (F.min_eta_m < p_.reference_clearance_m) {  // no step further in
-        const double n = F.repulsive.norm();
-        const double inward = n > 0.0 ? -v.dot(F.repulsive) / n : 0.0;
-        if (inward > 0.0) v += (inward / n) * F.repulsive;
-      }
+      if (F.min_eta_m < p_.reference_clearance_m) detail::remove_inward(v, F.repulsive);  // no step further in
       q += v * p_.dt_s;  // q <- q + F T_s
-      if (std::isfinite(p_.ground_clearance_m)) {
-        const double floor_z = -p_.ground_clearance_m;
-        if (q.z() <= floor_z) floor_armed = true;
-        if (floor_armed && goal.z() <= floor_z && q.z() > floor_z) q.z() = floor_z;
-      }
+      detail::keep_above_ground(q, goal, p_.ground_clearance_m, floor_armed);
       t = static_cast<double>(k + 1) * p_.dt_s;  // no accumulated rounding in the time stamps
       out.path_length_m += v.norm() * p_.dt_s;
       out.waypoints.push_back({t, q, v});
@@ -386,11 +408,11 @@ class DynamicApf {
       v = Eigen::Vector3d(0.0, 0.0, -v.norm());
     if (vehicle_p != nullptr && std::isfinite(p_.max_lead_m)) limit_lead(v, *vehicle_p);
     guarded_ = false;
-    if (out_.force.min_eta_m < p_.reference_clearance_m) guarded_ |= remove_inward(v, out_.force.repulsive);
+    if (out_.force.min_eta_m < p_.reference_clearance_m) guarded_ |= detail::remove_inward(v, out_.force.repulsive);
     const Eigen::Vector3d v_prev = apf_v_;
     apf_p_ += v * dt_s;
     apf_v_ = v;
-    guarded_ |= apply_floor(apf_p_, floor_armed_);
+    guarded_ |= detail::keep_above_ground(apf_p_, goal_, p_.ground_clearance_m, floor_armed_);
     if (!shaper_.params().enabled()) {
       out_.p_d = apf_p_;
       out_.v_d = v;
@@ -472,27 +494,6 @@ class DynamicApf {
     v -= w * along * u;
   }
 
-  /// Removes the part of v that heads into the obstacles (against the repulsion).
-  static bool remove_inward(Eigen::Vector3d& v, const Eigen::Vector3d& repulsion) noexcept {
-    const double n = repulsion.norm();
-    if (!(n > 0.0) || !std::isfinite(n)) return false;
-    const double inward = -v.dot(repulsion) / n;
-    if (!(inward > 0.0)) return false;
-    v += (inward / n) * repulsion;
-    return true;
-  }
-
-  /// The ground as an obstacle: once above its clearance, a point is kept there (NED: z <=
-  /// -ground_clearance_m) unless the goal itself is lower (a landing). True when it acted.
-  bool apply_floor(Eigen::Vector3d& p, bool& armed) const noexcept {
-    if (!std::isfinite(p_.ground_clearance_m)) return false;
-    const double floor_z = -p_.ground_clearance_m;
-    if (p.z() <= floor_z) armed = true;
-    if (!armed || goal_.z() > floor_z || !(p.z() > floor_z)) return false;
-    p.z() = floor_z;
-    return true;
-  }
-
   /// The shaped reference trails the APF point and may cut toward an obstacle the point has
   /// already turned from: its command's approach speed is limited to what it can stop from
   /// before reference_clearance_m (ReferenceShaper::stopping_speed), and inside it the motion
@@ -522,7 +523,7 @@ class DynamicApf {
   /// The ground's clearance for the shaped reference, once it has climbed above it.
   void floor_shaped() noexcept {
     Eigen::Vector3d p = shaper_.state().p;
-    if (apply_floor(p, shaped_floor_armed_)) {
+    if (detail::keep_above_ground(p, goal_, p_.ground_clearance_m, shaped_floor_armed_)) {
       shaper_.set_position(p);
       shaper_.stop_along(Eigen::Vector3d::UnitZ());  // NED: down
       guarded_ = true;
