@@ -1,6 +1,7 @@
 #pragma once
 // A flight's log.csv read back into numbers, for tests: column by name, value by row.
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <sstream>
 #include <stdexcept>
@@ -30,6 +31,16 @@ class LogTable {
     throw std::out_of_range("log has no column " + name);
   }
   double at(std::size_t row, std::size_t col) const { return values_.at(row * columns_.size() + col); }
+  double at(std::size_t row, const std::string& name) const { return at(row, column(name)); }
+  bool has(const std::string& name) const {
+    for (const std::string& c : columns_)
+      if (c == name) return true;
+    return false;
+  }
+  /// The 3-vector in columns prefix + x|y|z + suffix (e.g. "p_", "_m": p_x_m, p_y_m, p_z_m).
+  Eigen::Vector3d vec(std::size_t row, const std::string& prefix, const std::string& suffix) const {
+    return {at(row, prefix + "x" + suffix), at(row, prefix + "y" + suffix), at(row, prefix + "z" + suffix)};
+  }
 
  private:
   std::vector<std::string> columns_;

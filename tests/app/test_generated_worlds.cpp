@@ -25,6 +25,7 @@
 #include "geoflight/scenario/world_generator.hpp"
 #include "geoflight/sim/runner.hpp"
 #include "geoflight/world/obstacle_world.hpp"
+#include "log_table.hpp"
 
 using namespace geoflight;
 using scenario::MissionKind;
@@ -122,41 +123,6 @@ void for_each_world(F&& f) {
   }
 }
 
-/// log.csv read back by column name.
-class Log {
- public:
-  explicit Log(std::string_view text) {
-    std::size_t pos = 0;
-    bool header = true;
-    while (pos < text.size()) {
-      std::size_t end = text.find('\n', pos);
-      if (end == std::string_view::npos) end = text.size();
-      const std::string line(text.substr(pos, end - pos));
-      pos = end + 1;
-      if (line.empty()) continue;
-      std::stringstream ss(line);
-      std::string cell;
-      std::vector<double> row;
-      while (std::getline(ss, cell, ',')) {
-        if (header) col_[cell] = row.size(), row.push_back(0.0);
-        else row.push_back(std::strtod(cell.c_str(), nullptr));
-      }
-      if (!header) rows_.push_back(std::move(row));
-      header = false;
-    }
-  }
-  std::size_t rows() const { return rows_.size(); }
-  bool has(const std::string& c) const { return col_.count(c) != 0; }
-  double at(std::size_t r, const std::string& c) const { return rows_[r][col_.at(c)]; }
-  Eigen::Vector3d vec(std::size_t r, const std::string& prefix, const std::string& suffix) const {
-    return {at(r, prefix + "x" + suffix), at(r, prefix + "y" + suffix), at(r, prefix + "z" + suffix)};
-  }
-
- private:
-  std::map<std::string, std::size_t> col_;
-  std::vector<std::vector<double>> rows_;
-};
-
 std::string fmt3(const Eigen::Vector3d& v) {
   char b[96];
   std::snprintf(b, sizeof b, "(%.2f, %.2f, %.2f)", v.x(), v.y(), v.z());
@@ -166,7 +132,7 @@ std::string fmt3(const Eigen::Vector3d& v) {
 /// What the log says about a failed flight: where it ended, where it came closest, where the
 /// vehicle lagged its reference most, and how low the reference and the vehicle went.
 std::string diagnose(const sim::RunResult& r, const scenario::Scenario& sc) {
-  const Log log(r.log.text());
+  const test::LogTable log(r.log);
   if (log.rows() == 0) return "  (empty log)";
   std::ostringstream s;
   s.precision(3);
