@@ -194,7 +194,8 @@ struct OccupancyMap::Impl {
   std::shared_ptr<octomap::OcTree> tree;  // shared with fcl::OcTree
   FlatKeySet hits, frees;
   octomap::KeyRay ray;
-  std::size_t scans = 0;
+  std::size_t scans = 0;     // lidar scans: the clearing schedule counts these
+  std::size_t revision = 0;  // every change, for caches of the map's contents
 
   void configure() {
     tree->setProbHit(params.prob_hit);
@@ -223,19 +224,32 @@ OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 
 const OccupancyMapParams& OccupancyMap::params() const noexcept { return impl_->params; }
 std::size_t OccupancyMap::scans_inserted() const noexcept { return impl_->scans; }
+std::size_t OccupancyMap::revision() const noexcept { return impl_->revision; }
 
 void OccupancyMap::clear() noexcept {
   impl_->tree->clear();
   impl_->scans = 0;
+  ++impl_->revision;
 }
 
 void OccupancyMap::insert_scan(const sensors::Scan& scan) noexcept {
+  const std::size_t index = impl_->scans++;
+  const OccupancyMapParams& p = impl_->params;
+  const bool clearing = p.clear_every_n_scans > 0 && p.clear_range_m > 0.0 && index % p.clear_every_n_scans == 0;
+  integrate(scan, clearing, clearing && p.clear_along_no_returns);
+}
+
+void OccupancyMap::insert_returns(const sensors::Scan& scan) noexcept {
+  // A short-range sensor's no-return says nothing beyond its own range: only its returns clear.
+  integrate(scan, impl_->params.clear_range_m > 0.0, false);
+}
+
+void OccupancyMap::integrate(const sensors::Scan& scan, bool clearing, bool clear_no_returns) noexcept {
   Impl& m = *impl_;
   const OccupancyMapParams& p = m.params;
-  const std::size_t index = m.scans++;
+  ++m.revision;
   const Eigen::Vector3d& o = scan.origin_world_m;
   if (!o.allFinite()) return;
-  const bool clearing = p.clear_every_n_scans > 0 && p.clear_range_m > 0.0 && index % p.clear_every_n_scans == 0;
   m.hits.clear();
   m.frees.clear();
   const std::size_t n = std::min({scan.is_return.size(), scan.range_m.size(), scan.point_world_m.size(),
@@ -244,7 +258,7 @@ void OccupancyMap::insert_scan(const sensors::Scan& scan) noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d& d = scan.direction_world[i];
     if (!scan.is_return[i]) {
-      if (clearing && p.clear_along_no_returns && d.allFinite()) m.add_ray(o, o + p.clear_range_m * d);
+      if (clear_no_returns && d.allFinite()) m.add_ray(o, o + p.clear_range_m * d);
       continue;
     }
     const double r = scan.range_m[i];

@@ -104,7 +104,7 @@ OnlineRepulsion OnlineApfSource::query(const Eigen::Vector3d& q) const noexcept 
 
   // The neighbourhood walk, reused while the map is unchanged and q stays within the margin
   // it was taken with (the planner runs faster than the lidar: most cycles skip the walk).
-  const std::size_t scans = map_->scans_inserted();
+  const std::size_t scans = map_->revision();
   if (p_.walk_margin_m == 0.0 || scans != walk_scans_ || !((q - walk_q_).norm() <= p_.walk_margin_m)) {
     map_->occupied_within(q, reach + half + p_.walk_margin_m, centers_);
     walk_q_ = q;

@@ -227,6 +227,20 @@ void read_mission(const Section& m, Scenario& sc) {
   mi.dynamic.max_speed_mps = vmax;
   mi.dynamic.max_time_s = tmax;
   mi.dynamic.stuck = stuck;
+  if (mi.kind == MissionKind::kApfOffline || mi.kind == MissionKind::kApfOnline) {
+    OnlineSettings& on = mi.online;  // the escape's settings live there; the chart takes a copy
+    if (m.has("escape")) {
+      const Section e = m.child("escape");
+      on.escape = e.boolean_or("enabled", true);
+      on.escape_params.vortex_gain = e.number_or("vortex_gain", on.escape_params.vortex_gain, 1.0, 100);
+      on.escape_params.release_distance_m = e.number_or("release_distance_m", on.escape_params.release_distance_m, 0, 1e3);
+      on.escape_params.escape_timeout_s = e.number_or("escape_timeout_s", on.escape_params.escape_timeout_s, 1e-3, 1e5);
+      on.escape_params.probe_distance_m = e.number_or("probe_distance_m", on.escape_params.probe_distance_m, 0, 100);
+      e.finish();
+    }
+    mi.offline.escape = on.escape;
+    mi.offline.escape_params = on.escape_params;
+  }
   if (mi.kind != MissionKind::kApfOnline) return;
 
   OnlineSettings& on = mi.online;
@@ -247,15 +261,6 @@ void read_mission(const Section& m, Scenario& sc) {
     on.apf.max_force = o.number_or("max_force", on.apf.max_force, 0, kInf);
     on.apf.max_rate_per_s = o.number_or("max_rate_per_s", on.apf.max_rate_per_s, 0, kInf);
     o.finish();
-  }
-  if (m.has("escape")) {
-    const Section e = m.child("escape");
-    on.escape = e.boolean_or("enabled", true);
-    on.escape_params.vortex_gain = e.number_or("vortex_gain", on.escape_params.vortex_gain, 1.0, 100);
-    on.escape_params.release_distance_m = e.number_or("release_distance_m", on.escape_params.release_distance_m, 0, 1e3);
-    on.escape_params.escape_timeout_s = e.number_or("escape_timeout_s", on.escape_params.escape_timeout_s, 1e-3, 1e5);
-    on.escape_params.probe_distance_m = e.number_or("probe_distance_m", on.escape_params.probe_distance_m, 0, 100);
-    e.finish();
   }
   // Our stuck flag would fire during a long escape: the escape's own detector decides.
   if (on.escape) mi.dynamic.stuck.window_s = 1e4;
@@ -284,6 +289,19 @@ void read_sensing(const Section& top, Scenario& sc) {
     l.finish();
   }
   on.lidar.seed = sc.seed;
+  if (top.has("altimeter")) {
+    const Section a = top.child("altimeter");
+    on.altimeter = a.boolean_or("enabled", on.altimeter);
+    const double rate_hz = a.number_or("rate_hz", on.altimeter_params.rate_hz, 0.1, 1000);
+    const double half_cone_deg = a.number_or("half_cone_deg", kAltimeterHalfConeDeg, 0.1, 80);
+    const double range_max_m = a.number_or("range_max_m", on.altimeter_params.range_max_m, 0.1, 100);
+    const double noise_sigma_m = a.number_or("noise_sigma_m", on.altimeter_params.noise_sigma_m, 0, 10);
+    on.altimeter_params = sensors::LidarParams::downward_cone(half_cone_deg * kDeg, 2, 8, range_max_m);
+    on.altimeter_params.rate_hz = rate_hz;
+    on.altimeter_params.noise_sigma_m = noise_sigma_m;
+    a.finish();
+  }
+  on.altimeter_params.seed = sc.seed ^ 0xa17u;  // its own noise stream, not the lidar's
   if (top.has("map")) {
     const Section m = top.child("map");
     mapping::OccupancyMapParams& p = on.map;

@@ -34,6 +34,20 @@ LidarParams LidarParams::multi_layer(int layers, double half_fov_rad, int beams_
   return p;
 }
 
+LidarParams LidarParams::downward_cone(double half_cone_rad, int rings, int beams_per_ring, double range_max_m) {
+  if (rings < 1) throw std::invalid_argument("LidarParams::downward_cone: rings must be >= 1");
+  if (!(half_cone_rad > 0.0 && half_cone_rad < 0.5 * math::kPi))
+    throw std::invalid_argument("LidarParams::downward_cone: half_cone_rad must lie in (0, pi/2)");
+  LidarParams p;
+  p.beams_per_layer = beams_per_ring;
+  p.layer_elevations_rad.clear();
+  for (int k = 1; k <= rings; ++k) p.layer_elevations_rad.push_back(-(0.5 * math::kPi - k * half_cone_rad / rings));
+  p.range_min_m = 0.05;
+  p.range_max_m = range_max_m;
+  p.mount = LidarMount{};
+  return p;
+}
+
 namespace {
 
 void validate(const LidarParams& p) {

@@ -90,10 +90,13 @@ struct ReferencePlan {
   KnownObstacles known;
   // Online: lidar over the true world, the map it builds, and the map-based repulsion.
   std::unique_ptr<sensors::LidarScanner> lidar;
+  std::unique_ptr<sensors::LidarScanner> altimeter;  ///< the downward range sensor, into the same map
   std::unique_ptr<mapping::OccupancyMap> map;
   std::unique_ptr<mapping::OnlineApfSource> online;
   std::unique_ptr<planning::LocalMinimumEscape<mapping::OnlineApfSource>> escape;
   double max_repulsive = 0.0;
+  int chart_minima_escaped = 0;  ///< apf_offline with the escape: over all legs
+  Eigen::Vector3d chart_stuck_at = Eigen::Vector3d::Zero();  ///< apf_offline: where a stuck leg ended
   double path_length = 0.0;
   bool planner_stuck = false;
   trajectory::TimingReport timing;  ///< offline: the re-timing into the flight envelope
@@ -149,11 +152,14 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
     for (const Eigen::Vector3d& goal : sc.mission.goals) {
       const planning::OfflinePlan leg = planner.plan(from, goal, plan.known);
       plan.max_repulsive = std::max(plan.max_repulsive, leg.max_repulsive_force);
+      plan.chart_minima_escaped += leg.local_minima_escaped;
       plan.path_length += leg.path_length_m;
       // A chart that came to rest within the mission's tolerance (a goal inside an obstacle's
       // eta_0 is an equilibrium a little short of it) has reached that goal: fly on.
-      if (leg.status != planning::ApfStatus::reached && !(leg.final_distance_m < sc.mission.goal_tolerance_m))
+      if (leg.status != planning::ApfStatus::reached && !(leg.final_distance_m < sc.mission.goal_tolerance_m)) {
         plan.planner_stuck = true;
+        plan.chart_stuck_at = leg.waypoints.back().q_m;
+      }
       const std::size_t stride = std::max<std::size_t>(
           1, static_cast<std::size_t>(std::lround(sc.mission.waypoint_spacing_s / sc.mission.offline.dt_s)));
       const std::size_t n = leg.waypoints.size();
@@ -207,6 +213,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
       meshes.push_back(ground);
     }
     plan.lidar = std::make_unique<sensors::LidarScanner>(meshes, on.lidar);
+    if (on.altimeter) plan.altimeter = std::make_unique<sensors::LidarScanner>(meshes, on.altimeter_params);
     plan.map = std::make_unique<mapping::OccupancyMap>(on.map);
     plan.online = std::make_unique<mapping::OnlineApfSource>(*plan.map, on.apf);
     plan.escape = std::make_unique<planning::LocalMinimumEscape<mapping::OnlineApfSource>>(
@@ -293,7 +300,8 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
   model::RotorVector effectiveness = model::RotorVector::Ones();
 
   // Lidar faults: dropped beams become no-returns, spurious ones return at a random range.
-  sensors::Scan scan;
+  sensors::Scan scan, altimeter_scan;
+  double next_altimeter_s = 0.0;
   double next_scan_s = 0.0, lidar_time_s = 0.0, map_time_s = 0.0, apf_time_s = 0.0;
   long long scans = 0, apf_cycles = 0;
   const scenario::LidarFaults& lf = sc.faults.lidar;
@@ -394,6 +402,12 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
         for (std::size_t b = 0; b < scan.size(); b += 4)
           if (scan.is_return[b]) result.lidar_hits.push_back(scan.point_world_m[b]);
       }
+    }
+    if (plan.altimeter && t >= next_altimeter_s - 1e-12) {
+      // 16 beams: not timed (lidar_scan_us and map_update_us stay the lidar's per-scan costs).
+      next_altimeter_s += 1.0 / sc.mission.online.altimeter_params.rate_hz;
+      plan.altimeter->scan(truth.p, truth.R, altimeter_scan);
+      plan.map->insert_returns(altimeter_scan);
     }
 
     // 2. Controller and allocation at their rates.
@@ -565,6 +579,8 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
   if (apf_mission) {
     s.max_repulsive_force = plan.max_repulsive;
     s.path_length_m = plan.path_length;
+    if (sc.mission.kind == MissionKind::kApfOffline && sc.mission.offline.escape)
+      s.local_minima_escaped = plan.chart_minima_escaped;
   }
   s.max_desired_acceleration_mps2 = std::sqrt(max_ad_sq);
   s.max_position_error_m = std::sqrt(max_err_sq);
@@ -601,6 +617,10 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
               << ")";
         if (plan.escape && plan.escape->core().state() == planning::EscapeState::kGaveUp) why << "; the escape gave up";
         else if (plan.escape && !sc.mission.online.escape) why << "; the escape is disabled";
+      } else if (sc.mission.kind == MissionKind::kApfOffline) {
+        const Eigen::Vector3d& c = plan.chart_stuck_at;
+        why << ": the chart came to rest at (" << c.x() << ", " << c.y() << ", " << c.z() << ") and the reference holds there"
+            << (sc.mission.offline.escape ? "; the escape did not get it out" : "; the escape is disabled");
       }
     } else {
       why << "goal " << std::min(s.goals_reached + 1, s.goals_total) << " of " << s.goals_total

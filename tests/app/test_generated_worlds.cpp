@@ -377,13 +377,12 @@ TEST(GeneratedWorlds, BadParametersAreRejected) {
 
 // ---- flights ------------------------------------------------------------------------------
 
-// Disabled: it does not pass yet, and it is the bar of issue 14, so it is kept as written rather
-// than loosened. Measured 2026-12-16 at 11bfc53 (2-core EPYC VM, Release): 21 of 24
-// flights succeed, 64 of 70 goals (91.4 %), 1 collision. Seed 9 (city, online) lands on the gas
-// station's roof, which lies below the planar lidar's scan plane and is never mapped; seeds 2
-// and 18 (city, offline) stall in true local minima of the offline chart, which has no escape.
-// Run it with --gtest_also_run_disabled_tests --gtest_filter='*GeneratedWorldFlights*'.
-TEST(GeneratedWorldFlights, DISABLED_CitiesAndForestsOnlineAndOfflineWithoutCollisionReachNinetyFivePercentOfGoals) {
+// The bar of issue 14. Two changes made it pass (measured 2026-12-16, 2-core EPYC VM, Release,
+// before them: 21 of 24 flights, 64 of 70 goals, 1 collision): the offline chart runs the
+// local-minimum escape (seeds 2 and 18, city offline, stalled in true minima of the chart), and
+// the online vehicle's downward altimeter maps the roof below its planar lidar (seed 9, city
+// online, climbed a 3.5 m wall of the gas station and descended onto its unseen roof).
+TEST(GeneratedWorldFlights, CitiesAndForestsOnlineAndOfflineWithoutCollisionReachNinetyFivePercentOfGoals) {
   const long flights = env_or("GEOFLIGHT_GENERATED_WORLDS", kDefaultFlights);
   const auto first_seed = static_cast<std::uint64_t>(env_or("GEOFLIGHT_GENERATED_WORLDS_SEED", 1));
   if (flights == 0) GTEST_SKIP() << "GEOFLIGHT_GENERATED_WORLDS=0";

@@ -6,6 +6,7 @@
 #include <set>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "geoflight/world/obstacle_world.hpp"
 
@@ -75,6 +76,29 @@ TEST(OnlineFlights, GazeboOnlineReachesTheGoal) {
   EXPECT_EQ(s.status, "success") << s.status_detail;
   EXPECT_EQ(s.collisions, 0);
   EXPECT_GT(*s.min_clearance_m, 0.0);
+}
+
+// A 3 m roof on the way from 4 m of altitude down to a goal at 1 m behind it: the planar
+// lidar's plane passes over the roof, so without the altimeter the descent runs into it; the
+// altimeter maps it from above and the vehicle passes over with the clearance kept.
+TEST(OnlineFlights, TheAltimeterSeesTheRoofThePlanarLidarPassesOver) {
+  const std::vector<std::string> roof = {"obstacles=[{name: roof, type: box, center_m: [4, 0, -1.5], size_m: [6, 6, 3]}]",
+                                         "mission.goals=[[-3, 0, -4], [11, 0, -1]]", "start.position_m=[-3, 0, 0]",
+                                         "simulator.duration_s=80"};
+  std::vector<std::string> blind = roof;
+  blind.push_back("altimeter.enabled=false");
+  const sim::Summary without = sim::run(scenario::load_scenario(data("city.yaml"), blind)).summary;
+  EXPECT_EQ(without.status, "collision") << without.status_detail;  // the planar lidar's limit, shown
+  EXPECT_EQ(without.goals_reached, 1);
+  const sim::RunResult r = sim::run(scenario::load_scenario(data("city.yaml"), roof));
+  EXPECT_EQ(r.summary.status, "success") << r.summary.status_detail;
+  EXPECT_EQ(r.summary.collisions, 0);
+  EXPECT_GE(*r.summary.min_clearance_m, 0.3);
+  // The map holds the roof's top (z = -3), which only the altimeter looks at.
+  int on_roof = 0;
+  for (const Eigen::Vector3d& v : r.map_voxels)
+    on_roof += std::abs(v.z() + 3.0) < 0.11 && std::abs(v.x() - 4.0) < 2.9 && std::abs(v.y()) < 2.9;
+  EXPECT_GT(on_roof, 10);
 }
 
 TEST(OnlineFlights, TwentyPercentOfBeamsDroppedStillNoCollision) {

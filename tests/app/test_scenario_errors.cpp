@@ -78,6 +78,7 @@ TEST(ScenarioErrors, EachErrorClassNamesFileLineColumnAndKey) {
       {"bad choice", replace(kGood, "type: waypoints", "type: teleport"), "mission.type", 9},
       {"waypoint time order", replace(kGood, "{t_s: 1,", "{t_s: 0,"), "mission.waypoints[1].t_s", 12},
       {"start below ground", std::string(kGood) + "start:\n  position_m: [0, 0, 3]\n", "start.position_m", 14},
+      {"altimeter cone", std::string(kGood) + "altimeter:\n  half_cone_deg: 90\n", "altimeter.half_cone_deg", 14},
   };
   for (const Case& c : cases) {
     const Result r = run_uav_sim(c.yaml);

@@ -187,6 +187,60 @@ TEST(LocalMinimum, VortexEscapesAUTrap) {
   EXPECT_GE(escape.local_minima_escaped(), 1);
 }
 
+// The offline chart (section VI-A) with the same escape: the paper's chart stalls in front of
+// the wall and inside the U; with OfflinePlannerParams::escape it reaches the goal, every
+// waypoint outside the obstacles' collision radius.
+gp::OfflinePlannerParams chart_params(bool escape) {
+  gp::OfflinePlannerParams p;
+  p.apf = planner_params().apf;
+  p.goal_tolerance_m = 0.1;
+  p.max_speed_mps = 1.5;
+  p.max_time_s = 1000.0;
+  p.max_iterations = 100000;
+  p.escape = escape;
+  return p;
+}
+
+gp::OfflinePlan chart(const BoxSource& world, const Eigen::Vector3d& start, const Eigen::Vector3d& goal, bool escape) {
+  return gp::OfflineApfPlanner(chart_params(escape)).plan(start, goal, world);
+}
+
+TEST(LocalMinimum, OfflineChartEscapesAWallAndAUTrapItOtherwiseStallsIn) {
+  for (const BoxSource& world : {wall_world(), u_trap_world()}) {
+    const Eigen::Vector3d start(-2.0, 0.0, -1.0), goal(9.0, 0.0, -1.0);
+    const gp::OfflinePlan pure = chart(world, start, goal, false);
+    EXPECT_EQ(pure.status, gp::ApfStatus::stuck);
+    EXPECT_GT(pure.final_distance_m, 3.0);
+    EXPECT_EQ(pure.local_minima_detected, 0);
+    const gp::OfflinePlan out = chart(world, start, goal, true);
+    EXPECT_EQ(out.status, gp::ApfStatus::reached) << "ended " << out.final_distance_m << " m short";
+    EXPECT_GE(out.local_minima_detected, 1);
+    EXPECT_EQ(out.local_minima_escaped, out.local_minima_detected);
+    EXPECT_FALSE(out.entered_obstacle);
+    double clearance = std::numeric_limits<double>::infinity();
+    for (const gp::Waypoint& w : out.waypoints) clearance = std::min(clearance, world.clearance(w.q_m));
+    EXPECT_GT(clearance, 0.1);
+    // Until the minimum is detected the chart is the paper's: the same waypoints, bit for bit.
+    ASSERT_GT(pure.waypoints.size(), 200u);
+    for (std::size_t k = 0; k < 200; ++k) EXPECT_EQ(pure.waypoints[k].q_m, out.waypoints[k].q_m) << k;
+  }
+}
+
+TEST(LocalMinimum, OfflineChartWithTheEscapeEndsStuckWhenTheEscapeGivesUp) {
+  // A closed box round the goal: no way in; the escape flips its side once, then gives up.
+  BoxSource world;
+  world.params = planner_params().apf.repulsive;
+  world.boxes = {{{5.0, -3.0, -5.0}, {5.4, 3.0, 0.0}}, {{10.6, -3.0, -5.0}, {11.0, 3.0, 0.0}},
+                 {{5.0, -3.4, -5.0}, {11.0, -3.0, 0.0}}, {{5.0, 3.0, -5.0}, {11.0, 3.4, 0.0}}};
+  gp::OfflinePlannerParams p = chart_params(true);
+  p.escape_params.escape_timeout_s = 20.0;
+  const gp::OfflinePlan out = gp::OfflineApfPlanner(p).plan({0.0, 0.0, -1.0}, {8.0, 0.0, -1.0}, world);
+  EXPECT_EQ(out.status, gp::ApfStatus::stuck);
+  EXPECT_GE(out.local_minima_detected, 1);
+  EXPECT_LT(out.waypoints.back().t_s, 200.0);  // gave up after two timeouts, not at max_time
+  EXPECT_FALSE(out.entered_obstacle);
+}
+
 TEST(LocalMinimum, ParamsAreValidated) {
   gp::LocalMinimumParams p;
   p.vortex_gain = 0.0;

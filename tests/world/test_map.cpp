@@ -134,6 +134,54 @@ TEST(OccupancyMap, TheGroundNeverBecomesOccupied) {
   EXPECT_GT(map.occupied_voxels(), 10u);
 }
 
+// A roof 0.6 m below the vehicle: the planar lidar's plane passes over it and maps nothing;
+// the downward altimeter (LidarParams::downward_cone) maps its top, without moving the lidar's
+// clearing schedule, and never maps the ground.
+TEST(OccupancyMap, TheAltimeterMapsARoofBelowThePlanarScanPlaneAndNeverTheGround) {
+  Scene roof;
+  roof.boxes = {{{-3.0, -3.0, -3.0}, {3.0, 3.0, 0.0}}};  // 6 x 6 m, 3 m tall
+  roof.ground = true;
+  const Eigen::Vector3d over_roof(0.5, -0.4, -3.6), over_ground(8.0, 0.0, -1.5);
+  const LidarParams alt = LidarParams::downward_cone(15.0 * kPi / 180.0, 2, 8, 3.0);
+  LidarScanner planar(roof.meshes(), LidarParams::paper_planar()), down(roof.meshes(), alt);
+  OccupancyMap map{OccupancyMapParams{}};
+  Scan scan;
+  planar.scan(over_roof, Eigen::Matrix3d::Identity(), scan);
+  map.insert_scan(scan);
+  EXPECT_EQ(map.occupied_voxels(), 0u);
+  EXPECT_EQ(map.scans_inserted(), 1u);
+  const std::size_t r0 = map.revision();
+
+  down.scan(over_roof, Eigen::Matrix3d::Identity(), scan);
+  ASSERT_EQ(scan.size(), 16u);
+  EXPECT_EQ(scan.return_count, 16u);
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    // Every beam within the 15 deg cone about straight down, hitting the roof at z = -3.
+    EXPECT_GE(scan.direction_world[i].z(), std::cos(15.0 * kPi / 180.0) - 1e-12) << i;
+    EXPECT_NEAR(scan.point_world_m[i].z(), -3.0, 0.05) << i;
+  }
+  map.insert_returns(scan);
+  EXPECT_EQ(map.scans_inserted(), 1u);  // the lidar's clearing schedule is its own
+  EXPECT_GT(map.revision(), r0);        // but caches of the map's contents see the change
+  EXPECT_GT(map.occupied_voxels(), 0u);
+  std::vector<Eigen::Vector3d> c;
+  map.occupied_voxel_centers(c);
+  for (const Eigen::Vector3d& v : c) {
+    EXPECT_NEAR(v.z(), -3.0, 0.11);
+    EXPECT_LE(std::hypot(v.x() - over_roof.x(), v.y() - over_roof.y()), 0.6 * std::tan(15.0 * kPi / 180.0) + 0.2);
+  }
+  // The free space between the sensor and the roof is known free: the beams cleared it.
+  EXPECT_EQ(map.state(Eigen::Vector3d(over_roof.x(), over_roof.y(), -3.45)), VoxelState::kFree);
+
+  const std::size_t before = map.occupied_voxels();
+  down.scan(over_ground, Eigen::Matrix3d::Identity(), scan);
+  EXPECT_EQ(scan.return_count, 16u);
+  map.insert_returns(scan);
+  EXPECT_EQ(map.occupied_voxels(), before);  // ground hits are rejected as the lidar's are
+  EXPECT_THROW(LidarParams::downward_cone(0.0, 2, 8, 3.0), std::invalid_argument);
+  EXPECT_THROW(LidarParams::downward_cone(0.2, 0, 8, 3.0), std::invalid_argument);
+}
+
 TEST(OccupancyMap, EmptyMapAndNoReturnScansGiveEmptyFiniteQueries) {
   OccupancyMap map;
   auto check_empty = [](const OccupancyMap& m) {

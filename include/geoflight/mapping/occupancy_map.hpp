@@ -79,6 +79,10 @@ class OccupancyMap {
   /// Buffers are reused: after the first few scans this does not allocate, apart from
   /// octree nodes for newly seen space.
   void insert_scan(const sensors::Scan& scan) noexcept;
+  /// Integrates the returns of another sensor (e.g. a downward altimeter): hits, and free
+  /// space along each return's beam up to clear_range_m; its no-returns clear nothing and it
+  /// does not advance the lidar's clearing schedule (scans_inserted()).
+  void insert_returns(const sensors::Scan& scan) noexcept;
 
   /// Clears `centers` and fills it with the centres of occupied voxels whose centre lies
   /// within radius_m of q. Returns their number. No allocation once centers has capacity.
@@ -108,9 +112,12 @@ class OccupancyMap {
 
   const OccupancyMapParams& params() const noexcept;
   std::size_t scans_inserted() const noexcept;
+  /// Changes with every insert and clear: a cache of the map's contents is valid while it is.
+  std::size_t revision() const noexcept;
   void clear() noexcept;
 
  private:
+  void integrate(const sensors::Scan& scan, bool clearing, bool clear_no_returns) noexcept;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -24,81 +24,11 @@
 
 #include "geoflight/planning/apf.hpp"
 #include "geoflight/planning/force_filter.hpp"
+#include "geoflight/planning/local_minimum.hpp"
 #include "geoflight/planning/reference_shaper.hpp"
 #include "geoflight/trajectory/reference.hpp"
 
 namespace geoflight::planning {
-
-enum class ApfStatus { running, reached, stuck, max_iterations, max_time };
-
-inline const char* to_string(ApfStatus s) noexcept {
-  switch (s) {
-    case ApfStatus::running: return "running";
-    case ApfStatus::reached: return "reached";
-    case ApfStatus::stuck: return "stuck";
-    case ApfStatus::max_iterations: return "max_iterations";
-    case ApfStatus::max_time: return "max_time";
-  }
-  return "unknown";
-}
-
-/// Local-minimum detection. It fires, away from the goal only, when the raw APF force stays
-/// below min_force for force_hold_s (an equilibrium of eq. 22), or when the best distance to
-/// the goal has improved by less than min_progress_m over window_s (an orbit or oscillation).
-struct StuckParams {
-  double min_force = 1e-3;         ///< |F_total| treated as zero, m/s
-  double force_hold_s = 0.5;
-  double window_s = 10.0;
-  double min_progress_m = 0.05;
-  double active_beyond_m = 1.0;    ///< only judged while |q - q_goal| exceeds this
-
-  void validate() const {
-    if (!(min_force >= 0.0) || !(force_hold_s >= 0.0) || !(window_s > 0.0) || !(min_progress_m >= 0.0) ||
-        !(active_beyond_m >= 0.0))
-      throw std::invalid_argument("StuckParams: thresholds must be >= 0 and window_s > 0");
-  }
-};
-
-/// The stuck test of StuckParams as a small state machine; no memory beyond a few scalars.
-class StuckMonitor {
- public:
-  explicit StuckMonitor(const StuckParams& p = StuckParams{}) noexcept : p_(p) {}
-
-  void reset(double t_s, double distance_m) noexcept {
-    window_start_s_ = t_s;
-    window_best_m_ = distance_m;
-    best_m_ = distance_m;
-    low_force_since_s_ = -1.0;
-  }
-
-  /// Returns true when stuck. distance_m = |q - q_goal|, force = |F_total| (unfiltered).
-  bool update(double t_s, double distance_m, double force) noexcept {
-    best_m_ = std::min(best_m_, distance_m);
-    if (distance_m <= p_.active_beyond_m) {
-      reset(t_s, distance_m);
-      return false;
-    }
-    if (force < p_.min_force) {
-      if (low_force_since_s_ < 0.0) low_force_since_s_ = t_s;
-      if (t_s - low_force_since_s_ >= p_.force_hold_s) return true;
-    } else {
-      low_force_since_s_ = -1.0;
-    }
-    if (t_s - window_start_s_ >= p_.window_s) {
-      if (window_best_m_ - best_m_ < p_.min_progress_m) return true;
-      window_start_s_ = t_s;
-      window_best_m_ = best_m_;
-    }
-    return false;
-  }
-
- private:
-  StuckParams p_;
-  double window_start_s_ = 0.0;
-  double window_best_m_ = 0.0;
-  double best_m_ = 0.0;
-  double low_force_since_s_ = -1.0;
-};
 
 // ---- where a planned point may not go (shared by both planners) ---------------------------
 
@@ -145,11 +75,17 @@ struct OfflinePlannerParams {
   /// and no waypoint below the ground's clearance once the path has climbed above it.
   double reference_clearance_m = -std::numeric_limits<double>::infinity();
   double ground_clearance_m = std::numeric_limits<double>::infinity();
+  /// The local-minimum escape of local_minimum.hpp, run on the chart (off: the paper's chart,
+  /// which stops where the forces cancel). While it is on, its detector replaces `stuck`, and
+  /// the chart ends stuck only when the escape gives up.
+  bool escape = false;
+  LocalMinimumParams escape_params{};
 
   void validate() const {
     apf.validate();
     alpha.validate();
     stuck.validate();
+    escape_params.validate();
     if (std::isnan(reference_clearance_m)) throw std::invalid_argument("OfflinePlannerParams: reference_clearance_m is NaN");
     if (!(ground_clearance_m >= 0.0)) throw std::invalid_argument("OfflinePlannerParams: ground_clearance_m must be >= 0");
     if (!(dt_s > 0.0) || !std::isfinite(dt_s)) throw std::invalid_argument("OfflinePlannerParams: dt_s must be finite and > 0");
@@ -175,6 +111,8 @@ struct OfflinePlan {
   double min_eta_m = std::numeric_limits<double>::infinity();  ///< smallest clearance seen
   bool entered_obstacle = false;     ///< some waypoint had eta <= 0 or was inside
   double final_distance_m = 0.0;     ///< |q_end - q_goal|
+  int local_minima_detected = 0;     ///< with the escape on
+  int local_minima_escaped = 0;
 };
 
 class OfflineApfPlanner {
@@ -217,9 +155,17 @@ class OfflineApfPlanner {
       out.status = ApfStatus::reached;
       return out;
     }
+    LocalMinimumEscapeCore escape(p_.escape_params);
     for (std::size_t k = 0; k < p_.max_iterations; ++k) {
-      const ApfForce F = total_force(q, goal, p_.apf, source);
+      ApfForce F = total_force(q, goal, p_.apf, source);
       out.max_repulsive_force = std::max(out.max_repulsive_force, F.repulsive.norm());
+      if (p_.escape) {
+        if (!step_escape(escape, t, q, goal, F, source)) {
+          out.status = ApfStatus::stuck;
+          break;
+        }
+        if (escape.started_this_cycle()) ++out.local_minima_detected;
+      }
       Eigen::Vector3d v = filter.update(F.total, t);  // eq. (30)
       const double speed = v.norm();
       if (speed > p_.max_speed_mps) v *= p_.max_speed_mps / speed;
@@ -235,7 +181,7 @@ class OfflineApfPlanner {
         out.status = ApfStatus::reached;
         break;
       }
-      if (stuck.update(t, dist, F.total.norm())) {
+      if (!p_.escape && stuck.update(t, dist, F.total.norm())) {
         out.status = ApfStatus::stuck;
         break;
       }
@@ -270,10 +216,32 @@ class OfflineApfPlanner {
       if (acc.inside() || acc.min_eta_m() <= 0.0) out.entered_obstacle = true;
     }
     out.final_distance_m = (goal - q).norm();
+    out.local_minima_escaped = escape.local_minima_escaped();
     return out;
   }
 
  private:
+  /// The escape's cycle at q: detection on the raw eq. (22) terms, the circulation side from
+  /// lateral probes at detection, then the vortex added to F.total. False once it gave up.
+  template <class Source>
+  bool step_escape(LocalMinimumEscapeCore& escape, double t, const Eigen::Vector3d& q, const Eigen::Vector3d& goal,
+                   ApfForce& F, Source&& source) const {
+    escape.update(t, q, goal, F.attractive, F.repulsive);
+    const double L = p_.escape_params.probe_distance_m;
+    if (escape.started_this_cycle() && L > 0.0) {
+      const Eigen::Vector3d tan = LocalMinimumEscapeCore::tangent(F.repulsive);
+      auto repulsion_at = [&](const Eigen::Vector3d& x) {
+        RepulsionAccumulator acc(x, p_.apf.eta_min_m);
+        source(x, acc);
+        return acc.force().norm();
+      };
+      escape.choose_side_by_probes(repulsion_at(q + L * tan), repulsion_at(q - L * tan));
+    }
+    if (escape.state() == EscapeState::kGaveUp) return false;
+    F.total += escape.vortex(F.attractive, F.repulsive, F.min_eta_m, p_.apf.repulsive.eta0_m);
+    return true;
+  }
+
   OfflinePlannerParams p_;
 };
 

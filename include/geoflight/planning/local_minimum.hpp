@@ -53,7 +53,7 @@
 #include <stdexcept>
 
 #include "geoflight/planning/apf.hpp"
-#include "geoflight/planning/apf_planner.hpp"
+#include "geoflight/planning/stuck_monitor.hpp"
 
 namespace geoflight::planning {
 

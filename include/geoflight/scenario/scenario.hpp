@@ -36,10 +36,23 @@ enum class MissionKind {
   kApfOnline,   ///< VII-B: the dynamic APF against an OctoMap built in flight from the lidar
 };
 
+/// The ArDrone's downward ultrasound altimeter as a range sensor: a 15 deg half cone of 2 rings
+/// of 8 beams, 0.05-3 m, 25 Hz (beyond the paper's Table VII, which lists the lidar alone).
+inline constexpr double kAltimeterHalfConeDeg = 15.0;
+inline sensors::LidarParams ardrone_altimeter() {
+  sensors::LidarParams p = sensors::LidarParams::downward_cone(kAltimeterHalfConeDeg * math::kPi / 180.0, 2, 8, 3.0);
+  p.rate_hz = 25.0;
+  return p;
+}
+
 /// kApfOnline: the sensor, the map and the map-based repulsion. The planner never sees the
 /// true obstacles; they only feed the lidar and the collision check.
 struct OnlineSettings {
   sensors::LidarParams lidar = sensors::LidarParams::paper_planar();  ///< Table VII
+  /// The downward altimeter: its returns enter the same map, so that a roof below the planar
+  /// scan plane is seen before the vehicle descends onto it.
+  bool altimeter = true;
+  sensors::LidarParams altimeter_params = ardrone_altimeter();
   mapping::OccupancyMapParams map;
   mapping::OnlineApfParams apf;
   bool escape = true;  ///< local-minimum escape (vortex field), beyond the paper

@@ -48,6 +48,11 @@ struct LidarParams {
   static LidarParams paper_planar();
   /// `layers` layers evenly over [-half_fov_rad, +half_fov_rad] (e.g. 16 over +-15 deg).
   static LidarParams multi_layer(int layers, double half_fov_rad, int beams_per_layer = 720);
+  /// A downward range sensor fixed under the body (the ArDrone's ultrasonic altimeter): a cone
+  /// of half angle half_cone_rad about body +z, as `rings` rings of beams_per_ring beams at
+  /// elevations -(pi/2 - k half_cone_rad / rings), k = 1..rings (straight down is not a valid
+  /// elevation; the innermost ring stands for it). Identity mount at the body origin.
+  static LidarParams downward_cone(double half_cone_rad, int rings, int beams_per_ring, double range_max_m);
 };
 
 /// One scan, beam-indexed: beam i = layer * beams_per_layer + azimuth index. Sized once by

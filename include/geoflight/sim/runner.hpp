@@ -48,7 +48,7 @@ struct Summary {
   std::optional<long long> reference_guard_cycles;  ///< dynamic planners: cycles the clearance or ground guard acted
   double control_step_us = 0.0;               ///< mean wall time of controller + allocation
   std::optional<long long> occupied_voxels;   ///< online missions: the map at the end
-  std::optional<int> local_minima_escaped;    ///< online missions with the escape
+  std::optional<int> local_minima_escaped;    ///< apf_online and apf_offline with the escape
   std::optional<double> lidar_scan_us;        ///< mean wall time of one scan
   std::optional<double> map_update_us;        ///< mean wall time of inserting one scan
   std::optional<double> apf_query_us;         ///< mean wall time of one planner cycle

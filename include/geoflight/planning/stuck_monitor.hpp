@@ -1,0 +1,82 @@
+#pragma once
+// Local-minimum detection for the APF planners: no force for a while, or no progress toward
+// the goal over a window. Shared by the offline chart, the dynamic APF and the escape of
+// local_minimum.hpp. Header-only, allocation-free.
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace geoflight::planning {
+
+enum class ApfStatus { running, reached, stuck, max_iterations, max_time };
+
+inline const char* to_string(ApfStatus s) noexcept {
+  switch (s) {
+    case ApfStatus::running: return "running";
+    case ApfStatus::reached: return "reached";
+    case ApfStatus::stuck: return "stuck";
+    case ApfStatus::max_iterations: return "max_iterations";
+    case ApfStatus::max_time: return "max_time";
+  }
+  return "unknown";
+}
+
+/// Local-minimum detection. It fires, away from the goal only, when the raw APF force stays
+/// below min_force for force_hold_s (an equilibrium of eq. 22), or when the best distance to
+/// the goal has improved by less than min_progress_m over window_s (an orbit or oscillation).
+struct StuckParams {
+  double min_force = 1e-3;         ///< |F_total| treated as zero, m/s
+  double force_hold_s = 0.5;
+  double window_s = 10.0;
+  double min_progress_m = 0.05;
+  double active_beyond_m = 1.0;    ///< only judged while |q - q_goal| exceeds this
+
+  void validate() const {
+    if (!(min_force >= 0.0) || !(force_hold_s >= 0.0) || !(window_s > 0.0) || !(min_progress_m >= 0.0) ||
+        !(active_beyond_m >= 0.0))
+      throw std::invalid_argument("StuckParams: thresholds must be >= 0 and window_s > 0");
+  }
+};
+
+/// The stuck test of StuckParams as a small state machine; no memory beyond a few scalars.
+class StuckMonitor {
+ public:
+  explicit StuckMonitor(const StuckParams& p = StuckParams{}) noexcept : p_(p) {}
+
+  void reset(double t_s, double distance_m) noexcept {
+    window_start_s_ = t_s;
+    window_best_m_ = distance_m;
+    best_m_ = distance_m;
+    low_force_since_s_ = -1.0;
+  }
+
+  /// Returns true when stuck. distance_m = |q - q_goal|, force = |F_total| (unfiltered).
+  bool update(double t_s, double distance_m, double force) noexcept {
+    best_m_ = std::min(best_m_, distance_m);
+    if (distance_m <= p_.active_beyond_m) {
+      reset(t_s, distance_m);
+      return false;
+    }
+    if (force < p_.min_force) {
+      if (low_force_since_s_ < 0.0) low_force_since_s_ = t_s;
+      if (t_s - low_force_since_s_ >= p_.force_hold_s) return true;
+    } else {
+      low_force_since_s_ = -1.0;
+    }
+    if (t_s - window_start_s_ >= p_.window_s) {
+      if (window_best_m_ - best_m_ < p_.min_progress_m) return true;
+      window_start_s_ = t_s;
+      window_best_m_ = best_m_;
+    }
+    return false;
+  }
+
+ private:
+  StuckParams p_;
+  double window_start_s_ = 0.0;
+  double window_best_m_ = 0.0;
+  double best_m_ = 0.0;
+  double low_force_since_s_ = -1.0;
+};
+
+}  // namespace geoflight::planning
