@@ -109,10 +109,11 @@ TEST(OnlineFlights, TwentyPercentOfBeamsDroppedStillNoCollision) {
 }
 
 TEST(OnlineFlights, BlindLidarOrEmptyWorldLeavesTheLoopFiniteAndTruthful) {
-  // Every beam dropped: an empty map; the vehicle flies the attractive field alone.
-  const sim::RunResult r = sim::run(
-      scenario::load_scenario(data("gazebo_online.yaml"), {"faults.lidar={dropout_fraction: 1.0}"}),
-      sim::RunOptions{20.0, {}});
+  // Every lidar beam dropped and no altimeter: an empty map; the vehicle flies the attractive
+  // field alone. (The altimeter is a sensor of its own, which the lidar's faults do not blind.)
+  const sim::RunResult r = sim::run(scenario::load_scenario(data("gazebo_online.yaml"),
+                                                            {"faults.lidar={dropout_fraction: 1.0}", "altimeter.enabled=false"}),
+                                    sim::RunOptions{20.0, {}});
   EXPECT_EQ(*r.summary.occupied_voxels, 0);
   EXPECT_TRUE(r.summary.status == "collision" || r.summary.status == "timeout" || r.summary.status == "success")
       << r.summary.status;
