@@ -13,7 +13,7 @@
 #include "geoflight/model/allocation.hpp"
 #include "geoflight/model/quadrotor.hpp"
 #include "geoflight/sim/quadrotor_sim.hpp"
-#include "geoflight/trajectory/reference.hpp"
+#include "geoflight/state/flat_reference.hpp"
 
 namespace gf = geoflight;
 
@@ -29,7 +29,7 @@ int main() {
   gf::sim::SimParams sim_params;  // RK4 at 1 kHz, ground at z = 0, motor lag on
   sim_params.dt_s = 1e-3;
   gf::sim::QuadrotorSim plant(vehicle, sim_params);
-  gf::sim::RigidBodyState start;
+  gf::state::RigidBodyState start;
   start.p = {0.0, 0.0, -2.0};  // NED: 2 m of altitude
   const double hover_speed = std::sqrt(vehicle.mass_kg * vehicle.gravity_mps2 / (4.0 * vehicle.rotors[0].c_T));
   start.rotor_speed_radps.setConstant(hover_speed);
@@ -40,19 +40,19 @@ int main() {
   const double duration_s = 10.0, step_at_s = 1.0;
   const long ticks = static_cast<long>(duration_s * loop_rate_hz);
 
-  gf::trajectory::FlatReference ref;  // a set-point: v, a, jerk, snap and yaw rates zero
+  gf::state::FlatReference ref;  // a set-point: v, a, jerk, snap and yaw rates zero
   ref.p = start.p;
   ref.yaw = 0.0;
   const Eigen::Vector3d target(1.0, 1.0, -3.0);
 
   // ---- the loop ----
-  gf::model::AllocationResult cmd = allocator.allocate(gf::model::Wrench{});
+  gf::model::AllocationResult cmd = allocator.allocate(gf::state::Wrench{});
   int saturated_cycles = 0;
   for (long k = 0; k < ticks; ++k) {
     const double t = static_cast<double>(k) / loop_rate_hz;
     if (t >= step_at_s) ref.p = target;
 
-    const gf::sim::RigidBodyState& x = plant.state();  // on a vehicle: the state estimate
+    const gf::state::RigidBodyState& x = plant.state();  // on a vehicle: the state estimate
     if (k % outer_every == 0) controller.update_outer(x, ref);       // F_d, R_d, omega_d (eqs. 8-12)
     const gf::control::ControllerOutput& out = controller.update_inner(x);  // u_T, tau (eqs. 10-13)
     cmd = allocator.allocate(out.wrench);                             // rotor speeds (eq. 4 inverted)

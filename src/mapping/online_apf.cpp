@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "geoflight/planning/local_minimum.hpp"
+#include "geoflight/planning/apf.hpp"
 
 namespace geoflight::mapping {
 
@@ -49,12 +49,9 @@ double fade(double x) noexcept {
 Eigen::Vector3d point_force(const Eigen::Vector3d& q, const Eigen::Vector3d& from, double n, double eta,
                             double dz_below, const OnlineApfParams& p, double& norm) noexcept {
   norm = 0.0;
-  // repulsive_magnitude() of apf.hpp (eq. 20, eta clamped at eta_min) with a single division.
-  if (eta > p.repulsive.eta0_m || !(n > 1e-12)) return Eigen::Vector3d::Zero();
-  const double inv = 1.0 / (eta < p.eta_min_m ? p.eta_min_m : eta);
-  const double sr = inv - 1.0 / p.repulsive.eta0_m;
-  if (!(sr > 0.0)) return Eigen::Vector3d::Zero();
-  const double mag = p.repulsive.k_r * inv * inv * (p.repulsive.gamma == 3 ? sr * sr : sr);
+  if (!(n > 1e-12)) return Eigen::Vector3d::Zero();
+  const double mag = planning::repulsive_magnitude(eta, p.repulsive, p.eta_min_m);  // eq. (20)
+  if (mag == 0.0) return Eigen::Vector3d::Zero();
   const Eigen::Vector3d d = q - from;
   Eigen::Vector3d f = (mag / n) * d;
   norm = mag;
@@ -196,17 +193,8 @@ void OnlineApfSource::reset() noexcept {
 }
 
 void OnlineApfSource::emit(const OnlineRepulsion& r, const Eigen::Vector3d& f, RepulsionAccumulator& acc) const noexcept {
-  if (std::isfinite(r.min_eta_m)) {
-    // The clearance report: k_r = 0 adds no force but records eta, the nearest point, inside.
-    ObstacleInfluence o;
-    o.eta_m = r.min_eta_m;
-    o.nearest_m = r.nearest_m;
-    o.inside = r.inside;
-    o.params = p_.repulsive;
-    o.params.k_r = 0.0;
-    acc.add(o);
-  }
-  planning::add_force(acc, f);
+  if (std::isfinite(r.min_eta_m)) acc.report_clearance(r.min_eta_m, r.inside);  // the map as one obstacle
+  acc.add_force(f);
 }
 
 void OnlineApfSource::operator()(const Eigen::Vector3d& q, RepulsionAccumulator& acc) const noexcept {

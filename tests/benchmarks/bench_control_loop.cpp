@@ -24,14 +24,14 @@ struct Fixture {
   trajectory::MinJerkTrajectory traj{{0.0, 15.0}, {Eigen::Vector3d::Zero(), Eigen::Vector3d(10, 10, -10)}, {0.0, 0.0}};
   long long k = 0;
   Fixture() {
-    sim::RigidBodyState x0;
+    state::RigidBodyState x0;
     x0.p.z() = -1.0;
     x0.rotor_speed_radps.setConstant(660.0);
     plant.reset(x0);
   }
   void loop_step() {
     const double t = 1e-3 * static_cast<double>(k++ % 15000);
-    const trajectory::FlatReference ref = traj.evaluate(t);
+    const state::FlatReference ref = traj.evaluate(t);
     const control::ControllerOutput& out = ctrl.update(plant.state(), ref);
     plant.step(alloc.allocate(out.wrench).speed_radps);
   }
@@ -41,8 +41,8 @@ struct Fixture {
 static void BM_ControllerStep(benchmark::State& state) {
   Fixture f;
   for (int i = 0; i < 3000; ++i) f.loop_step();  // a state in flight, not at rest
-  const sim::RigidBodyState x = f.plant.state();
-  trajectory::FlatReference ref = f.traj.evaluate(3.0);
+  const state::RigidBodyState x = f.plant.state();
+  state::FlatReference ref = f.traj.evaluate(3.0);
   double wiggle = 0.0;
   for (auto _ : state) {
     ref.p.x() += (wiggle = -wiggle + 1e-9);  // defeat hoisting
@@ -59,7 +59,7 @@ static void BM_Rk4Step(benchmark::State& state) {
   for (auto _ : state) {
     f.plant.step(cmd);
     benchmark::DoNotOptimize(f.plant.state());
-    if (f.plant.state().p.z() < -1e3) f.plant.reset(sim::RigidBodyState{});
+    if (f.plant.state().p.z() < -1e3) f.plant.reset(state::RigidBodyState{});
   }
 }
 BENCHMARK(BM_Rk4Step);

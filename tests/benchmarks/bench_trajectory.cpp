@@ -37,7 +37,7 @@ static void BM_MinJerkEvaluate(benchmark::State& state) {
   double t = 0.0;
   const long before = g_allocations.load();
   for (auto _ : state) {
-    const geoflight::trajectory::FlatReference r = traj.evaluate(t);
+    const geoflight::state::FlatReference r = traj.evaluate(t);
     benchmark::DoNotOptimize(r);
     t += 1e-3;
     if (t > t_end) t = 0.0;

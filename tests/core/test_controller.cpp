@@ -23,7 +23,7 @@ struct Loop {
   sim::QuadrotorSim plant;
   Loop(const model::QuadrotorParams& v, const control::ControllerParams& cp, const sim::SimParams& sp)
       : vehicle(v), ctrl(v, cp), alloc(v), plant(v, sp) {}
-  void step(const trajectory::FlatReference& ref) {
+  void step(const state::FlatReference& ref) {
     const control::ControllerOutput& out = ctrl.update(plant.state(), ref);
     plant.step(alloc.allocate(out.wrench).speed_radps);
   }
@@ -77,9 +77,9 @@ TEST(DesiredAttitude, HeadingParallelToThrustUsesTheFallback) {
 TEST(Controller, HoverAtRestGivesWeightAndNoTorque) {
   const model::QuadrotorParams v = model::ardrone();
   control::GeometricController c(v, control::ControllerParams{});
-  sim::RigidBodyState x;
+  state::RigidBodyState x;
   x.p = Eigen::Vector3d(1, 2, -3);
-  trajectory::FlatReference ref;
+  state::FlatReference ref;
   ref.p = x.p;
   const auto& out = c.update(x, ref);
   EXPECT_NEAR(out.wrench.u_T_N, v.mass_kg * v.gravity_mps2, 1e-12);
@@ -101,7 +101,7 @@ TEST(Controller, AttitudeErrorConvergesExponentiallyFromBelowNinetyDegrees) {
   const Eigen::Vector3d w_d(0.2, -0.1, 0.3);  // constant body rate of the reference attitude
   for (int trial = 0; trial < 20; ++trial) {
     Loop loop(v, control::ControllerParams{}, sp);
-    sim::RigidBodyState x0;
+    state::RigidBodyState x0;
     x0.p.z() = -1000;
     const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
     x0.R = math::exp_so3(angle(rng) * axis);
@@ -127,9 +127,9 @@ TEST(Controller, AttitudeErrorConvergesExponentiallyFromBelowNinetyDegrees) {
 TEST(Controller, NegativeThrustDemandIsClampedAndFlagged) {
   const model::QuadrotorParams v = model::ardrone();
   control::GeometricController c(v, control::ControllerParams{});
-  sim::RigidBodyState x;
+  state::RigidBodyState x;
   x.p.z() = -10;
-  trajectory::FlatReference ref;
+  state::FlatReference ref;
   ref.p = x.p;
   ref.a = Eigen::Vector3d(0, 0, 3 * v.gravity_mps2);  // "fall faster than gravity"
   const auto& out = c.update(x, ref);
@@ -145,10 +145,10 @@ TEST(Controller, FarSetPointIsFlownWithBoundedTiltAndNoFlip) {
   control::ControllerParams cp;
   if (stiff) cp.gains = table3();
   Loop loop(v, cp, sim::SimParams{});
-  sim::RigidBodyState x0;
+  state::RigidBodyState x0;
   x0.p.z() = -5;
   loop.plant.reset(x0);
-  trajectory::FlatReference ref;
+  state::FlatReference ref;
   ref.p = Eigen::Vector3d(40, -30, -15);  // 51 m away: unsaturated, K_p e_p would reach 3570 N
   double max_tilt = 0.0;
   bool saturated_seen = false;
@@ -178,12 +178,12 @@ TEST(Controller, NonFiniteInputsNeverGiveNonFiniteOrOutOfRangeCommands) {
   std::uniform_int_distribution<int> pick(0, 5);
   const double bad[] = {nan, inf, -inf, 1e308, -1e308, 0.0};
   for (int i = 0; i < 20000; ++i) {
-    sim::RigidBodyState x;
+    state::RigidBodyState x;
     x.p = Eigen::Vector3d(u(rng), u(rng), u(rng));
     x.v = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.1;
     x.R = math::exp_so3(Eigen::Vector3d(u(rng), u(rng), u(rng)) * 1e-3);
     x.omega = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.01;
-    trajectory::FlatReference ref;
+    state::FlatReference ref;
     ref.p = Eigen::Vector3d(u(rng), u(rng), u(rng));
     ref.a = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.01;
     // Poison one random field of the state or the reference.
@@ -206,12 +206,12 @@ TEST(Controller, NonFiniteInputsNeverGiveNonFiniteOrOutOfRangeCommands) {
 TEST(Controller, NonFiniteReferenceHoldsTheLastGoodOne) {
   const model::QuadrotorParams v = model::ardrone();
   control::GeometricController c(v, control::ControllerParams{});
-  sim::RigidBodyState x;
+  state::RigidBodyState x;
   x.p = Eigen::Vector3d(0, 0, -2);
-  trajectory::FlatReference good;
+  state::FlatReference good;
   good.p = Eigen::Vector3d(0.5, 0, -2);
-  const model::Wrench w_good = c.update(x, good).wrench;
-  trajectory::FlatReference bad = good;
+  const state::Wrench w_good = c.update(x, good).wrench;
+  state::FlatReference bad = good;
   bad.p.x() = std::numeric_limits<double>::quiet_NaN();
   const control::ControllerOutput& out = c.update(x, bad);
   EXPECT_TRUE(out.status & control::kStatusNonfiniteReference);
@@ -224,10 +224,10 @@ TEST(Controller, NonFiniteReferenceMidPathHoldsPositionAndHeadingWithZeroRates) 
   // acceleration, jerk, snap and yaw rates are not kept (they belong to a path no longer flown).
   const model::QuadrotorParams v = model::ardrone();
   control::GeometricController c(v, control::ControllerParams{}), twin(v, control::ControllerParams{});
-  sim::RigidBodyState x;
+  state::RigidBodyState x;
   x.p = Eigen::Vector3d(0.2, -0.1, -2);
   x.v = Eigen::Vector3d(0.5, 0.3, -0.1);
-  trajectory::FlatReference moving;
+  state::FlatReference moving;
   moving.p = Eigen::Vector3d(0.5, 0, -2);
   moving.v = Eigen::Vector3d(1.0, 0.5, 0.0);
   moving.a = Eigen::Vector3d(0.3, -0.2, 0.1);
@@ -236,12 +236,12 @@ TEST(Controller, NonFiniteReferenceMidPathHoldsPositionAndHeadingWithZeroRates) 
   moving.yaw = 0.4;
   moving.yaw_rate = 0.2;
   moving.yaw_acc = 0.1;
-  trajectory::FlatReference hold;
+  state::FlatReference hold;
   hold.p = moving.p;
   hold.yaw = moving.yaw;
   c.update(x, moving);
   twin.update(x, moving);
-  trajectory::FlatReference bad = moving;
+  state::FlatReference bad = moving;
   bad.v.y() = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k) {
     const control::ControllerOutput& out = c.update(x, bad);
@@ -260,11 +260,11 @@ TEST(Controller, StateCheckAcceptsNearRotationsAndRejectsSkewScaleAndReflection)
   const model::QuadrotorParams v = model::ardrone();
   std::mt19937_64 rng(11);
   std::normal_distribution<double> n(0.0, 1.0);
-  trajectory::FlatReference ref;
+  state::FlatReference ref;
   ref.p = Eigen::Vector3d(0.3, -0.2, -1.5);
   for (int i = 0; i < 2000; ++i) {
     control::GeometricController c(v, control::ControllerParams{});
-    sim::RigidBodyState x;
+    state::RigidBodyState x;
     x.p = Eigen::Vector3d(0, 0, -1.5);
     x.R = math::exp_so3(Eigen::Vector3d(n(rng), n(rng), n(rng)) * 0.3);
     Eigen::Matrix3d E;
@@ -292,13 +292,13 @@ TEST(Controller, OverflowingFeedForwardKeepsTheAttitudeTargetWithoutIt) {
   // its rates are dropped, and the status says the reference was unusable.
   const model::QuadrotorParams v = model::ardrone();
   control::GeometricController c(v, control::ControllerParams{});
-  sim::RigidBodyState x;
+  state::RigidBodyState x;
   x.p = Eigen::Vector3d(0, 0, -2);
-  trajectory::FlatReference ref;
+  state::FlatReference ref;
   ref.p = Eigen::Vector3d(0.1, 0.1, -2);
   ref.yaw = 0.3;
   ref.s = Eigen::Vector3d(1e308, -1e308, 1e308);
-  trajectory::FlatReference sane = ref;
+  state::FlatReference sane = ref;
   sane.s.setZero();
   control::GeometricController twin(v, control::ControllerParams{});
   const control::ControllerOutput& expected = twin.update(x, sane);  // R_d does not depend on the snap
@@ -325,7 +325,7 @@ TEST(Controller, TorqueIsEquationThirteenForDiagonalAndFullInertia) {
     const control::GeometricGains k = control::ControllerParams{}.gains;
     const Eigen::Matrix3d& J = v.inertia_kgm2;
     for (int i = 0; i < 200; ++i) {
-      sim::RigidBodyState x;
+      state::RigidBodyState x;
       x.R = math::exp_so3(Eigen::Vector3d(u(rng), u(rng), u(rng)));
       x.omega = 2.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
       const Eigen::Matrix3d Rd = math::exp_so3(Eigen::Vector3d(u(rng), u(rng), u(rng)));

@@ -27,7 +27,7 @@ struct SatLoop {
   model::AllocationResult last;
   SatLoop(const model::QuadrotorParams& v, const control::ControllerParams& cp, const sim::SimParams& sp)
       : ctrl(v, cp), alloc(v), plant(v, sp) {}
-  void step(const trajectory::FlatReference& ref) {
+  void step(const state::FlatReference& ref) {
     const control::ControllerOutput& out = ctrl.update(plant.state(), ref);
     last = alloc.allocate(out.wrench);
     ctrl.set_achieved_thrust(last.achieved.u_T_N);
@@ -52,18 +52,18 @@ TEST(ControllerSaturation, TableIIITenMetreStepsConvergeWithoutALimitCycle) {
   const double d = 10.0 / std::sqrt(3.0);
   for (const Eigen::Vector3d& step : {Eigen::Vector3d(10, 0, 0), Eigen::Vector3d(d, d, -d)}) {
     SatLoop loop(v, cp, sp);
-    sim::RigidBodyState x0;
+    state::RigidBodyState x0;
     x0.p = start;
-    x0.rotor_speed_radps = loop.alloc.allocate(model::Wrench{v.mass_kg * v.gravity_mps2, {}}).speed_radps;
+    x0.rotor_speed_radps = loop.alloc.allocate(state::Wrench{v.mass_kg * v.gravity_mps2, {}}).speed_radps;
     loop.plant.reset(x0);
-    trajectory::FlatReference ref;
+    state::FlatReference ref;
     ref.p = start + step;
     double max_tilt = 0.0, late_error = 0.0;
     int late_saturated = 0;
     const int steps = 20000, late = 15000;
     for (int k = 0; k < steps; ++k) {
       loop.step(ref);
-      const sim::RigidBodyState& s = loop.plant.state();
+      const state::RigidBodyState& s = loop.plant.state();
       max_tilt = std::max(max_tilt, std::acos(std::clamp(s.R(2, 2), -1.0, 1.0)));
       if (k >= late) {
         late_error = std::max(late_error, (s.p - ref.p).norm());
@@ -88,9 +88,9 @@ TEST(ControllerSaturation, ThrustGuardKeepsHorizontalBrakingAndTheWeightShare) {
   control::GeometricController c(v, cp);
   const double T = c.params().thrust_max_N, W = v.mass_kg * v.gravity_mps2;
   ASSERT_NEAR(T, 24.0, 0.05);
-  sim::RigidBodyState x;
+  state::RigidBodyState x;
   x.p = Eigen::Vector3d(0, 0, -5);
-  trajectory::FlatReference ref;
+  state::FlatReference ref;
   ref.p = x.p;
   for (const double sink : {3.0, 1.0, -0.2}) {  // the last asks less than the weight
     x.v = Eigen::Vector3d(6, 0, sink);
@@ -126,10 +126,10 @@ TEST(ControllerSaturation, AchievedThrustDrivesTheAccelerationModel) {
   const model::QuadrotorParams v = model::ardrone();
   const control::ControllerParams cp;  // Table I
   control::GeometricController told(v, cp), untold(v, cp), nan_told(v, cp), echo(v, cp);
-  sim::RigidBodyState x;
+  state::RigidBodyState x;
   x.p = Eigen::Vector3d(0.3, -0.2, -2);
   x.v = Eigen::Vector3d(0.1, 0.2, 0.0);
-  trajectory::FlatReference ref;
+  state::FlatReference ref;
   ref.p = Eigen::Vector3d(0, 0, -2);
   for (auto* c : {&told, &untold, &nan_told, &echo}) c->update(x, ref);
   const double u_cmd = untold.output().wrench.u_T_N;
@@ -162,12 +162,12 @@ TEST(ControllerSaturation, InfiniteLimitsAreAnIdealActuatorAndNeverGiveNaN) {
   cp.torque_max_Nm = Eigen::Vector3d::Constant(inf);
   control::GeometricController c(v, cp);
   EXPECT_EQ(c.params().thrust_max_N, inf);
-  sim::RigidBodyState x;
+  state::RigidBodyState x;
   x.p = Eigen::Vector3d(0, 0, -5);
   x.v = Eigen::Vector3d(30, -20, 15);
   x.R = math::exp_so3(Eigen::Vector3d(0.3, -0.2, 0.5));
   x.omega = Eigen::Vector3d(5, -4, 3);
-  trajectory::FlatReference ref;
+  state::FlatReference ref;
   ref.p = Eigen::Vector3d(200, 100, -50);
   const control::ControllerOutput& out = c.update(x, ref);
   ASSERT_TRUE(std::isfinite(out.wrench.u_T_N) && out.wrench.tau_Nm.allFinite());
@@ -205,7 +205,7 @@ TEST(ControllerSaturation, RollPitchTorqueIsLimitedAlongItsOwnDirection) {
   control::ControllerParams free = cp;
   free.torque_max_Nm = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   control::GeometricController unlimited(v, free);
-  sim::RigidBodyState x;
+  state::RigidBodyState x;
   x.R = math::exp_so3(Eigen::Vector3d(0.8, 0.3, 0.4));
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
   const Eigen::Vector3d z = Eigen::Vector3d::Zero();

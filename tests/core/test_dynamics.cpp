@@ -28,7 +28,7 @@ sim::QuadrotorSim free_body(double dt, const model::QuadrotorParams& p = asymmet
 
 TEST(Dynamics, FreeFallMatchesHalfGTSquared) {
   sim::QuadrotorSim s = free_body(1e-3);
-  sim::RigidBodyState x0;
+  state::RigidBodyState x0;
   x0.p = Eigen::Vector3d(1, 2, -100);
   s.reset(x0);
   const model::RotorVector off = model::RotorVector::Zero();
@@ -44,12 +44,12 @@ TEST(Dynamics, FreeFallMatchesHalfGTSquared) {
 TEST(Dynamics, TorqueFreeBodyConservesEnergyAndAngularMomentum) {
   const model::QuadrotorParams p = asymmetric_body();
   sim::QuadrotorSim s = free_body(1e-3, p);
-  sim::RigidBodyState x0;
+  state::RigidBodyState x0;
   x0.omega = Eigen::Vector3d(1.2, -0.4, 0.9);  // near the unstable intermediate axis too
   s.reset(x0);
   const Eigen::Matrix3d& I = p.inertia_kgm2;
-  auto energy = [&](const sim::RigidBodyState& x) { return 0.5 * x.omega.dot(I * x.omega); };
-  auto momentum = [&](const sim::RigidBodyState& x) { return Eigen::Vector3d(x.R * I * x.omega); };
+  auto energy = [&](const state::RigidBodyState& x) { return 0.5 * x.omega.dot(I * x.omega); };
+  auto momentum = [&](const state::RigidBodyState& x) { return Eigen::Vector3d(x.R * I * x.omega); };
   const double E0 = energy(s.state());
   const Eigen::Vector3d L0 = momentum(s.state());
   for (int k = 0; k < 100000; ++k) s.step(model::RotorVector::Zero());
@@ -63,15 +63,15 @@ TEST(Dynamics, Rk4GlobalErrorIsFourthOrder) {
   // time-varying external force, compared at t = 2 s with a fine-step reference.
   const model::QuadrotorParams p = asymmetric_body();
   const model::RotorVector w(610.0, 640.0, 600.0, 650.0);
-  auto gust = [](double t, const sim::RigidBodyState&) noexcept {
-    sim::ExternalWrench e;
+  auto gust = [](double t, const state::RigidBodyState&) noexcept {
+    state::ExternalWrench e;
     e.f_e_N = Eigen::Vector3d(std::sin(3 * t), std::cos(2 * t), 0.5 * std::sin(t));
     e.tau_e_Nm = 0.01 * Eigen::Vector3d(std::cos(t), 0.0, std::sin(4 * t));
     return e;
   };
   auto run = [&](double dt) {
     sim::QuadrotorSim s = free_body(dt, p);
-    sim::RigidBodyState x0;
+    state::RigidBodyState x0;
     x0.omega = Eigen::Vector3d(2.0, -1.0, 3.0);
     x0.rotor_speed_radps = w;
     s.reset(x0);
@@ -79,8 +79,8 @@ TEST(Dynamics, Rk4GlobalErrorIsFourthOrder) {
     for (int k = 0; k < n; ++k) s.step(w, gust);
     return s.state();
   };
-  const sim::RigidBodyState ref = run(1e-3 / 16);
-  auto err = [&](const sim::RigidBodyState& x) {
+  const state::RigidBodyState ref = run(1e-3 / 16);
+  auto err = [&](const state::RigidBodyState& x) {
     return (x.p - ref.p).norm() + (x.v - ref.v).norm() + (x.R - ref.R).norm() + (x.omega - ref.omega).norm();
   };
   const double e1 = err(run(8e-3)), e2 = err(run(4e-3)), e3 = err(run(2e-3));
@@ -91,7 +91,7 @@ TEST(Dynamics, Rk4GlobalErrorIsFourthOrder) {
 TEST(Dynamics, RotationStaysOnSO3AfterOneHourOfFlight) {
   sim::SimParams sp;  // defaults: 1 ms, ground, motor lag
   sim::QuadrotorSim s(model::ardrone(), sp);
-  sim::RigidBodyState x0;
+  state::RigidBodyState x0;
   x0.p.z() = -1e6;  // far above the ground: an hour of tumbling free flight
   x0.omega = Eigen::Vector3d(3.0, -2.0, 5.0);
   s.reset(x0);
@@ -105,7 +105,7 @@ TEST(Dynamics, HoverThrustBalancesGravity) {
   const model::QuadrotorParams p = model::ardrone();
   sim::QuadrotorSim s(p, sim::SimParams{});
   const double w_hover = std::sqrt(p.mass_kg * p.gravity_mps2 / (4 * p.rotors[0].c_T));
-  sim::RigidBodyState x0;
+  state::RigidBodyState x0;
   x0.p.z() = -5.0;
   x0.rotor_speed_radps.setConstant(w_hover);
   s.reset(x0);
@@ -117,7 +117,7 @@ TEST(Dynamics, HoverThrustBalancesGravity) {
 TEST(Dynamics, MotorLagIsFirstOrderWithSeparateUpAndDownConstants) {
   const model::QuadrotorParams p = model::ardrone();
   sim::QuadrotorSim s(p, sim::SimParams{});
-  sim::RigidBodyState x0;
+  state::RigidBodyState x0;
   x0.p.z() = -100;
   x0.rotor_speed_radps.setConstant(400.0);
   s.reset(x0);
@@ -131,7 +131,7 @@ TEST(Dynamics, MotorLagIsFirstOrderWithSeparateUpAndDownConstants) {
 TEST(Dynamics, GroundHoldsTheVehicleUntilThrustLiftsIt) {
   const model::QuadrotorParams p = model::ardrone();
   sim::QuadrotorSim s(p, sim::SimParams{});
-  s.reset(sim::RigidBodyState{});
+  s.reset(state::RigidBodyState{});
   const double w_half = std::sqrt(0.5 * p.mass_kg * p.gravity_mps2 / (4 * p.rotors[0].c_T));
   for (int k = 0; k < 500; ++k) {
     s.step(model::RotorVector::Constant(w_half));
@@ -143,7 +143,7 @@ TEST(Dynamics, GroundHoldsTheVehicleUntilThrustLiftsIt) {
   for (int k = 0; k < 500; ++k) s.step(model::RotorVector::Constant(w_lift));
   EXPECT_LT(s.state().p.z(), -0.1);
   // Dropped from 1 m it stops on the ground, not under it.
-  sim::RigidBodyState high;
+  state::RigidBodyState high;
   high.p.z() = -1.0;
   s.reset(high);
   for (int k = 0; k < 2000; ++k) s.step(model::RotorVector::Zero());
@@ -156,14 +156,14 @@ TEST(Dynamics, TorqueFreeDiagonalBodyConservesEnergyAndAngularMomentum) {
   const model::QuadrotorParams p = model::ardrone();
   ASSERT_TRUE(p.inertia_kgm2.isDiagonal(0.0));
   sim::QuadrotorSim s = free_body(1e-3, p);
-  sim::RigidBodyState x0;
+  state::RigidBodyState x0;
   x0.omega = Eigen::Vector3d(1.2, -0.4, 0.9);
   s.reset(x0);
   const Eigen::Matrix3d& I = p.inertia_kgm2;
   const double E0 = 0.5 * x0.omega.dot(I * x0.omega);
   const Eigen::Vector3d L0 = I * x0.omega;
   for (int k = 0; k < 100000; ++k) s.step(model::RotorVector::Zero());
-  const sim::RigidBodyState& x = s.state();
+  const state::RigidBodyState& x = s.state();
   EXPECT_LT(std::abs(0.5 * x.omega.dot(I * x.omega) - E0) / E0, 1e-6);
   EXPECT_LT((x.R * I * x.omega - L0).norm() / L0.norm(), 1e-6);
 }

@@ -123,15 +123,25 @@ BoxSource u_trap_world() {
 
 }  // namespace
 
-TEST(LocalMinimum, AddForceInjectsTheExactVector) {
+TEST(LocalMinimum, TheAccumulatorAddsAForceExactlyAndReportsAClearanceWithoutOne) {
   const Eigen::Vector3d q(3.0, -2.0, -1.0);
   gp::RepulsionAccumulator acc(q, gp::kDefaultEtaMin_m);
   const Eigen::Vector3d f(0.3, -1.2, 0.05);
-  gp::add_force(acc, f);
-  EXPECT_LT((acc.force() - f).norm(), 1e-12);
-  EXPECT_TRUE(std::isinf(acc.min_eta_m()) || acc.min_eta_m() >= 999.0);
-  gp::add_force(acc, Eigen::Vector3d::Zero());  // ignored
-  EXPECT_EQ(acc.count(), 1);
+  acc.add_force(f);
+  EXPECT_EQ(acc.force(), f);  // exactly: no disguise as an obstacle of eq. (20)
+  EXPECT_TRUE(std::isinf(acc.min_eta_m()));
+  EXPECT_EQ(acc.count(), 0);
+  EXPECT_EQ(acc.max_single_force(), f.norm());
+  acc.add_force(Eigen::Vector3d(std::nan(""), 0.0, 0.0));  // ignored
+  EXPECT_EQ(acc.force(), f);
+  acc.report_clearance(0.7, false);
+  acc.report_clearance(1.5, false);
+  EXPECT_EQ(acc.force(), f);
+  EXPECT_EQ(acc.min_eta_m(), 0.7);
+  EXPECT_FALSE(acc.inside());
+  EXPECT_EQ(acc.count(), 2);
+  acc.report_clearance(-0.1, true);
+  EXPECT_TRUE(acc.inside());
 }
 
 TEST(LocalMinimum, TangentIsHorizontalAndPerpendicular) {

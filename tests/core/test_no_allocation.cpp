@@ -8,6 +8,7 @@
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 
@@ -102,7 +103,7 @@ TEST(NoAllocation, LoopStepCallsDoNotTouchTheHeap) {
   const long before = g_allocations.load();
   double sink = 0.0;
   for (int k = 0; k < 5000; ++k) {
-    const trajectory::FlatReference ref = traj.evaluate(k * 1e-3);
+    const state::FlatReference ref = traj.evaluate(k * 1e-3);
     const control::ControllerOutput& out = ctrl.update(plant.state(), ref);
     const model::AllocationResult cmd = alloc.allocate(out.wrench);
     plant.step(cmd.speed_radps, dist);
@@ -167,10 +168,10 @@ TEST(NoAllocation, ShapedPlannerIdealPlantAndEstimatorStepsDoNotTouchTheHeap) {
       if (k == 3000) apf.set_stuck();
       shaper.track(Eigen::Vector3d(1, 2, -3), Eigen::Vector3d(0.5, 0, 0), 0.01);
     }
-    const trajectory::FlatReference ref = apf.reference_at((k % 10) * 1e-3);
+    const state::FlatReference ref = apf.reference_at((k % 10) * 1e-3);
     const control::ControllerOutput& out = ctrl.update(plant.state(), ref);
     ctrl.set_achieved_thrust(out.wrench.u_T_N);
-    plant.step_wrench(out.wrench, sim::ExternalWrench{});
+    plant.step_wrench(out.wrench, state::ExternalWrench{});
     mass.update(Eigen::Vector3d(0, 0, 0.5), 1e-3);
     sink += ref.a.norm() + shaper.state().v.x() + mass.raw_mass_kg() + shaper.stopping_speed(0.5);
   }
@@ -182,3 +183,74 @@ TEST(NoAllocation, ShapedPlannerIdealPlantAndEstimatorStepsDoNotTouchTheHeap) {
   std::vector<double> v_probe(100);
   EXPECT_GT(g_allocations.load(), probe);
 }
+
+// The rest of the core's per-cycle calls: the controller's two loops called at their own rates,
+// its attitude mode and its estimator and mass inputs; the allocation's forward map; the plant
+// with an external wrench and a rotor fault; the force filter of eq. (30); the stuck monitor and
+// the escape's state machine while it circulates; the shaper's own step, stop and re-seat; the
+// surface-point source; the dynamic APF's goal switch.
+TEST(NoAllocation, TheRemainingPerCycleCallsOfTheCoreDoNotTouchTheHeap) {
+  const model::QuadrotorParams v = model::ardrone();
+  control::GeometricController ctrl(v, control::ControllerParams{});
+  const model::Allocator alloc(v);
+  sim::QuadrotorSim plant(v, sim::SimParams{});
+  planning::ForceFilter filter(planning::AlphaSchedule::authors_1khz());
+  planning::StuckMonitor stuck(planning::StuckParams{});
+  stuck.reset(0.0, 5.0);
+  planning::LocalMinimumEscapeCore escape;
+  const Eigen::Vector3d goal(8.0, 0.0, -1.0), q_wall(3.2, 0.0, -1.0);
+  escape.reset(0.0, q_wall, goal);
+  planning::ReferenceShaperParams sp;
+  sp.max_acceleration_mps2 = 2.0;
+  sp.max_jerk_mps3 = 10.0;
+  sp.max_snap_mps4 = 40.0;
+  sp.design_step_mps = 1.0;
+  planning::ReferenceShaper shaper(sp);
+  shaper.reset(Eigen::Vector3d::Zero());
+  const planning::SurfacePointSource points({{2.0, 0.0, -1.0}, {2.0, 0.5, -1.0}, {2.0, -0.5, -1.0}},
+                                            planning::RepulsiveParams{}, 0.25);
+  planning::DynamicApfParams dp;
+  dp.max_speed_mps = 1.0;
+  planning::DynamicApf apf(dp);
+  apf.reset(Eigen::Vector3d::Zero(), goal);
+  state::ExternalWrench gust;
+  gust.f_e_N = Eigen::Vector3d(0.3, -0.2, 0.1);
+  model::RotorVector health = model::RotorVector::Ones();
+  health(2) = 0.8;
+
+  const long before = g_allocations.load();
+  double sink = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    const double t = 1e-3 * k;
+    state::FlatReference ref;
+    ref.p = Eigen::Vector3d(0.5 * std::sin(t), 0.0, -1.0);
+    if (k % 10 == 0) ctrl.update_outer(plant.state(), ref);
+    ctrl.set_compensation(gust.f_e_N, Eigen::Vector3d::Zero());
+    ctrl.set_mass(v.mass_kg);
+    const control::ControllerOutput& out =
+        k % 500 < 400 ? ctrl.update_inner(plant.state())
+                      : ctrl.update_attitude(plant.state(), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(),
+                                             Eigen::Vector3d::Zero(), v.mass_kg * v.gravity_mps2);
+    const model::AllocationResult cmd = alloc.allocate(out.wrench);
+    if (k == 1000) plant.set_rotor_effectiveness(health);
+    plant.step(cmd.speed_radps, gust);
+    const state::Wrench back = alloc.wrench_from_speeds(cmd.speed_radps);
+    const Eigen::Vector3d& f = filter.update(Eigen::Vector3d(1.0, 0.0, 0.0), t);
+    // In front of a wall (repulsion -x balancing the attraction): detected, then circulating.
+    const Eigen::Vector3d f_att = 0.5 * (goal - q_wall).normalized(), f_rep(-0.5, 0.0, 0.0);
+    escape.update(t, q_wall, goal, f_att, f_rep);
+    const Eigen::Vector3d vortex = escape.vortex(f_att, f_rep, 0.5, 5.5);
+    const bool is_stuck = stuck.update(t, 5.0, 0.0);
+    shaper.step(Eigen::Vector3d(0.5, 0.0, 0.0), 1e-3);
+    if (k == 1500) shaper.stop_along(Eigen::Vector3d(1.0, 0.0, 0.0));
+    if (k == 2000) shaper.set_position(Eigen::Vector3d(1.0, 0.0, -1.0));
+    if (k % 10 == 0) apf.step(apf.apf_point(), 0.01, points);
+    if (k == 2500) apf.set_goal(Eigen::Vector3d(0.0, 4.0, -2.0));
+    sink += back.u_T_N + f.x() + vortex.norm() + static_cast<double>(is_stuck) + shaper.state().p.x() +
+            apf.state().p_d.x();
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(sink));
+  EXPECT_GE(escape.local_minima_detected(), 1) << "the escape never circulated";
+}
+

@@ -138,14 +138,14 @@ TEST(DynamicApfShaped, GoalSwitchesKeepTheReferenceWithinTheBounds) {
   gp::DynamicApf apf(p);
   auto no_obstacles = [](const Eigen::Vector3d&, gp::RepulsionAccumulator&) {};
   apf.reset(Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(5, 0, -1));
-  geoflight::trajectory::FlatReference prev = apf.reference_at(0.0);
+  geoflight::state::FlatReference prev = apf.reference_at(0.0);
   double max_a = 0.0, max_jump = 0.0;
   for (int k = 0; k < 3000; ++k) {
     if (k == 500) apf.set_goal(Eigen::Vector3d(5, 5, -1));   // mid-flight: a 90 deg turn
     if (k == 1200) apf.set_goal(Eigen::Vector3d(0, 0, -1));  // a reversal
     apf.step(apf.apf_point(), 0.01, no_obstacles);
     for (int i = 0; i < 10; ++i) {  // a 1 kHz controller samples the cycle
-      const geoflight::trajectory::FlatReference r = apf.reference_at(0.001 * i);
+      const geoflight::state::FlatReference r = apf.reference_at(0.001 * i);
       max_a = std::max(max_a, r.a.norm());
       max_jump = std::max(max_jump, (r.p - prev.p).norm());
       prev = r;

@@ -94,12 +94,12 @@ TEST(Soak, OneHourHoverUnderGustsStaysOnSO3BoundedAndDriftFree) {
   ep.nominal_dt_s = kDt;
   estimation::WrenchEstimator estimator(ep);
 
-  trajectory::FlatReference ref;
+  state::FlatReference ref;
   ref.p = Eigen::Vector3d(0.0, 0.0, -2.0);
   ref.yaw = 0.3;
-  sim::RigidBodyState x0;
+  state::RigidBodyState x0;
   x0.p = ref.p;
-  x0.rotor_speed_radps = allocator.allocate(model::Wrench{vehicle.mass_kg * vehicle.gravity_mps2, {}}).speed_radps;
+  x0.rotor_speed_radps = allocator.allocate(state::Wrench{vehicle.mass_kg * vehicle.gravity_mps2, {}}).speed_radps;
   plant.reset(x0);
   estimator.reset(x0.v, x0.omega, x0.R);
 
@@ -109,13 +109,13 @@ TEST(Soak, OneHourHoverUnderGustsStaysOnSO3BoundedAndDriftFree) {
   const auto t0 = std::chrono::steady_clock::now();
   for (long k = 0; k < kSteps; ++k) {
     if (k == 1000) rss_before = vm_rss_kb();  // after the first steps have touched their pages
-    const sim::RigidBodyState& x = plant.state();
+    const state::RigidBodyState& x = plant.state();
     const control::ControllerOutput& out = controller.update(x, ref);
     const model::AllocationResult a = allocator.allocate(out.wrench);
     const double t = plant.time_s();
     plant.step(a.speed_radps, gust);
 
-    const sim::RigidBodyState& y = plant.state();
+    const state::RigidBodyState& y = plant.state();
     estimation::WrenchEstimatorInput in;
     in.velocity_world_mps = y.v;
     in.omega_body_radps = y.omega;
@@ -133,7 +133,7 @@ TEST(Soak, OneHourHoverUnderGustsStaysOnSO3BoundedAndDriftFree) {
       if (e > max_error_last) max_error_last = e;
       est_sum += estimator.force_world_N();
       // The true mean external force over the step, by Simpson's rule on the disturbance.
-      const sim::ExternalWrench w0 = gust(t, y), wm = gust(t + 0.5 * kDt, y), w1 = gust(t + kDt, y);
+      const state::ExternalWrench w0 = gust(t, y), wm = gust(t + 0.5 * kDt, y), w1 = gust(t + kDt, y);
       true_sum += (w0.f_e_N + 4.0 * wm.f_e_N + w1.f_e_N) / 6.0;
     }
   }

@@ -19,9 +19,9 @@
 #include "geoflight/math/so3.hpp"
 #include "geoflight/model/inertia.hpp"
 #include "geoflight/model/quadrotor.hpp"
-#include "geoflight/model/wrench.hpp"
-#include "geoflight/sim/rigid_body_state.hpp"
-#include "geoflight/trajectory/reference.hpp"
+#include "geoflight/state/wrench.hpp"
+#include "geoflight/state/rigid_body_state.hpp"
+#include "geoflight/state/flat_reference.hpp"
 
 namespace geoflight::control {
 
@@ -75,7 +75,7 @@ struct ControllerParams {
 
 /// What one cycle computed, for logging and for the estimator.
 struct ControllerOutput {
-  model::Wrench wrench;                              ///< the command: u_T, tau (body)
+  state::Wrench wrench;                              ///< the command: u_T, tau (body)
   Eigen::Vector3d e_p = Eigen::Vector3d::Zero();     ///< eq. (9), m (before saturation)
   Eigen::Vector3d e_v = Eigen::Vector3d::Zero();     ///< eq. (9), m/s
   Eigen::Vector3d e_R = Eigen::Vector3d::Zero();     ///< eq. (10)
@@ -161,21 +161,46 @@ class GeometricController {
   double achieved_thrust_N() const noexcept { return achieved_u_T_; }
 
   /// Outer loop (eqs. 9, 11, 12, 8): thrust vector, R_d and its feed-forward rates.
-  void update_outer(const sim::RigidBodyState& x, const trajectory::FlatReference& ref) noexcept {
+  void update_outer(const state::RigidBodyState& x, const state::FlatReference& ref) noexcept {
     outer(x, ref, state_finite(x));
   }
 
   /// Inner loop (eqs. 10, 11, 13): u_T along the current attitude, and the torque.
-  const ControllerOutput& update_inner(const sim::RigidBodyState& x) noexcept { return inner(x, state_finite(x)); }
+  const ControllerOutput& update_inner(const state::RigidBodyState& x) noexcept { return inner(x, state_finite(x)); }
+
+  /// Attitude mode: the inner loop alone, tracking a given R_d(t) with its rates (in the R_d
+  /// frame) and a thrust magnitude u_T along the current z_b.
+  const ControllerOutput& update_attitude(const state::RigidBodyState& x, const Eigen::Matrix3d& R_d,
+                                          const Eigen::Vector3d& omega_d, const Eigen::Vector3d& omega_dot_d,
+                                          double u_T_N) noexcept {
+    outer_status_ = kStatusOk;
+    if (R_d.allFinite() && omega_d.allFinite() && omega_dot_d.allFinite() && std::isfinite(u_T_N)) {
+      set_attitude_target(math::project_to_so3(R_d), omega_d, omega_dot_d);
+      last_.F_d = u_T_N * last_.R_d.col(2);
+    } else {
+      outer_status_ |= kStatusNonfiniteReference;
+    }
+    return update_inner(x);
+  }
+
+  /// Both loops in one call, for a controller run at a single rate.
+  const ControllerOutput& update(const state::RigidBodyState& x, const state::FlatReference& ref) noexcept {
+    const bool valid = state_finite(x);
+    outer(x, ref, valid);
+    return inner(x, valid);
+  }
+
+  const ControllerOutput& output() const noexcept { return last_; }
+  const ControllerParams& params() const noexcept { return params_; }
 
  private:
-  void outer(const sim::RigidBodyState& x, const trajectory::FlatReference& ref_in, bool state_valid) noexcept {
+  void outer(const state::RigidBodyState& x, const state::FlatReference& ref_in, bool state_valid) noexcept {
     outer_status_ = kStatusOk;
     if (!state_valid) {
       outer_status_ |= kStatusNonfiniteState;
       return;  // keep the last F_d and R_d
     }
-    const trajectory::FlatReference& ref = checked_reference(x, ref_in);
+    const state::FlatReference& ref = checked_reference(x, ref_in);
 
     Eigen::Vector3d e_p = x.p - ref.p;
     Eigen::Vector3d e_v = x.v - ref.v;
@@ -305,7 +330,7 @@ class GeometricController {
     omega_dot_d_world_ = R_d * omega_dot_d;
   }
 
-  const ControllerOutput& inner(const sim::RigidBodyState& x, bool state_valid) noexcept {
+  const ControllerOutput& inner(const state::RigidBodyState& x, bool state_valid) noexcept {
     std::uint32_t status = outer_status_;
     if (!state_valid) {
       last_.status = status | kStatusNonfiniteState;
@@ -345,36 +370,8 @@ class GeometricController {
     last_.status = status;
     return last_;
   }
-
- public:
-  /// Attitude mode: the inner loop alone, tracking a given R_d(t) with its rates (in the R_d
-  /// frame) and a thrust magnitude u_T along the current z_b.
-  const ControllerOutput& update_attitude(const sim::RigidBodyState& x, const Eigen::Matrix3d& R_d,
-                                          const Eigen::Vector3d& omega_d, const Eigen::Vector3d& omega_dot_d,
-                                          double u_T_N) noexcept {
-    outer_status_ = kStatusOk;
-    if (R_d.allFinite() && omega_d.allFinite() && omega_dot_d.allFinite() && std::isfinite(u_T_N)) {
-      set_attitude_target(math::project_to_so3(R_d), omega_d, omega_dot_d);
-      last_.F_d = u_T_N * last_.R_d.col(2);
-    } else {
-      outer_status_ |= kStatusNonfiniteReference;
-    }
-    return update_inner(x);
-  }
-
-  /// Both loops in one call, for a controller run at a single rate.
-  const ControllerOutput& update(const sim::RigidBodyState& x, const trajectory::FlatReference& ref) noexcept {
-    const bool valid = state_finite(x);
-    outer(x, ref, valid);
-    return inner(x, valid);
-  }
-
-  const ControllerOutput& output() const noexcept { return last_; }
-  const ControllerParams& params() const noexcept { return params_; }
-
- private:
   /// Finite, and R a rotation: anything else is a corrupted state, not a flight condition.
-  static bool state_finite(const sim::RigidBodyState& x) noexcept {
+  static bool state_finite(const state::RigidBodyState& x) noexcept {
     if (!math::all_finite(((x.p + x.v) + (x.R.col(0) + x.R.col(1))) + (x.R.col(2) + x.omega))) return false;
     // R is a rotation when c0 and c1 are orthonormal and c2 = c0 x c1 (which also rules out a
     // reflection). Near SO(3), ||R^T R - I||_F^2 is at most ~17 times the sum of the squared
@@ -386,15 +383,15 @@ class GeometricController {
     return e2 < 1e-8;
   }
 
-  static bool reference_finite(const trajectory::FlatReference& r) noexcept {
+  static bool reference_finite(const state::FlatReference& r) noexcept {
     return math::all_finite(((r.p + r.v) + (r.a + r.j)) + (r.s + Eigen::Vector3d(r.yaw, r.yaw_rate, r.yaw_acc)));
   }
 
   /// The reference to use this cycle: the given one when finite, else a position hold at the
   /// last finite reference position and heading (or, before any, at the current ones). A hold,
   /// not the last reference itself: its velocity and acceleration no longer belong to any path.
-  const trajectory::FlatReference& checked_reference(const sim::RigidBodyState& x,
-                                                     const trajectory::FlatReference& ref) noexcept {
+  const state::FlatReference& checked_reference(const state::RigidBodyState& x,
+                                                     const state::FlatReference& ref) noexcept {
     if (reference_finite(ref)) {
       hold_.p = ref.p;
       hold_.yaw = ref.yaw;
@@ -434,7 +431,7 @@ class GeometricController {
   ControllerOutput last_;
   Eigen::Vector3d omega_d_world_ = Eigen::Vector3d::Zero();      ///< R_d omega_d, set with last_.R_d
   Eigen::Vector3d omega_dot_d_world_ = Eigen::Vector3d::Zero();  ///< R_d omega_dot_d, likewise
-  trajectory::FlatReference hold_{};  ///< only p and yaw are ever set: the rest stays zero
+  state::FlatReference hold_{};  ///< only p and yaw are ever set: the rest stays zero
   bool have_hold_ = false;
   double psi_ = 0.0;  ///< the heading whose cosine and sine heading_ holds
   Heading heading_{};

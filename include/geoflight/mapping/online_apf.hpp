@@ -130,8 +130,9 @@ class OnlineApfSource {
   const OnlineRepulsion& update(const Eigen::Vector3d& q, double dt_s) noexcept;
 
   /// The source interface of apf_planner.hpp. At the point of the last update() it adds the
-  /// filtered force; elsewhere a fresh, unfiltered query. Reports the true clearance (min_eta_m),
-  /// nearest voxel and inside flag; count() grows by two, not by the voxel count.
+  /// filtered force (RepulsionAccumulator::add_force); elsewhere a fresh, unfiltered query.
+  /// Reports the true clearance and inside flag (report_clearance): count() grows by one, the
+  /// map counting as one obstacle, not by the voxel count.
   void operator()(const Eigen::Vector3d& q, RepulsionAccumulator& acc) const noexcept;
 
   /// Forgets the filter state (a new flight).

@@ -15,9 +15,11 @@
 
 #include "geoflight/math/finite.hpp"
 #include "geoflight/model/quadrotor.hpp"
-#include "geoflight/model/wrench.hpp"
+#include "geoflight/state/wrench.hpp"
 
 namespace geoflight::model {
+
+using state::Wrench;
 
 struct AllocationResult {
   RotorVector speed_radps = RotorVector::Zero();  ///< commanded rotor speeds, within limits

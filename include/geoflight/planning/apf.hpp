@@ -167,6 +167,24 @@ class RepulsionAccumulator {
     ++count_;
   }
 
+  /// A force that is no obstacle's eq. (20): the escape's vortex, or a repulsion a source has
+  /// computed itself (the occupancy map's). Added to force() as given; count(), min_eta_m()
+  /// and inside() stay the obstacles'.
+  void add_force(const Eigen::Vector3d& f) noexcept {
+    if (!f.allFinite()) return;
+    force_ += f;
+    const double n = f.norm();
+    if (n > max_single_) max_single_ = n;
+  }
+
+  /// An obstacle's clearance without its force, for a source that adds the force itself
+  /// (add_force): min_eta_m(), inside() and count() as add() records them.
+  void report_clearance(double eta_m, bool inside) noexcept {
+    if (eta_m < min_eta_m_) min_eta_m_ = eta_m;
+    if (inside) inside_ = true;
+    ++count_;
+  }
+
   const Eigen::Vector3d& query_point() const noexcept { return q_; }
   const Eigen::Vector3d& force() const noexcept { return force_; }
   double max_single_force() const noexcept { return max_single_; }  ///< largest |f_r_i|

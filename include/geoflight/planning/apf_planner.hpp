@@ -26,7 +26,7 @@
 #include "geoflight/planning/force_filter.hpp"
 #include "geoflight/planning/local_minimum.hpp"
 #include "geoflight/planning/reference_shaper.hpp"
-#include "geoflight/trajectory/reference.hpp"
+#include "geoflight/state/flat_reference.hpp"
 
 namespace geoflight::planning {
 
@@ -121,24 +121,6 @@ class OfflineApfPlanner {
 
   const OfflinePlannerParams& params() const noexcept { return p_; }
 
- private:
-  /// Every point of the segment a -> b (every 2 cm) is outside the obstacles and, when the
-  /// clearance guard is on, at least reference_clearance_m from them.
-  template <class Source>
-  bool segment_clear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Source&& source) const {
-    const double floor = std::isfinite(p_.reference_clearance_m) ? p_.reference_clearance_m : 0.0;
-    const int n = 1 + static_cast<int>(std::ceil((b - a).norm() / 0.02));
-    for (int i = 0; i <= n; ++i) {
-      const Eigen::Vector3d x = a + (b - a) * (static_cast<double>(i) / n);
-      RepulsionAccumulator acc(x, p_.apf.eta_min_m);
-      source(x, acc);
-      if (acc.inside() || acc.min_eta_m() < floor) return false;
-    }
-    return true;
-  }
-
- public:
-
   /// Runs the chart of VI-A from start to goal. Allocates the waypoint list (it is offline).
   template <class Source>
   OfflinePlan plan(const Eigen::Vector3d& start, const Eigen::Vector3d& goal, Source&& source) const {
@@ -221,6 +203,21 @@ class OfflineApfPlanner {
   }
 
  private:
+  /// Every point of the segment a -> b (every 2 cm) is outside the obstacles and, when the
+  /// clearance guard is on, at least reference_clearance_m from them.
+  template <class Source>
+  bool segment_clear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Source&& source) const {
+    const double floor = std::isfinite(p_.reference_clearance_m) ? p_.reference_clearance_m : 0.0;
+    const int n = 1 + static_cast<int>(std::ceil((b - a).norm() / 0.02));
+    for (int i = 0; i <= n; ++i) {
+      const Eigen::Vector3d x = a + (b - a) * (static_cast<double>(i) / n);
+      RepulsionAccumulator acc(x, p_.apf.eta_min_m);
+      source(x, acc);
+      if (acc.inside() || acc.min_eta_m() < floor) return false;
+    }
+    return true;
+  }
+
   /// The escape's cycle at q: detection on the raw eq. (22) terms, the circulation side from
   /// lateral probes at detection, then the vortex added to F.total. False once it gave up.
   template <class Source>
@@ -426,8 +423,8 @@ class DynamicApf {
   /// The shaped reference tau_s after the start of the last cycle (0 <= tau_s <= its dt): the
   /// polynomial of the cycle's constant snap, so that a controller faster than the planner
   /// flies a smooth reference. Unshaped, the end of the cycle (the paper's held reference).
-  trajectory::FlatReference reference_at(double tau_s) const noexcept {
-    trajectory::FlatReference r;
+  state::FlatReference reference_at(double tau_s) const noexcept {
+    state::FlatReference r;
     r.yaw = out_.yaw_rad;
     r.yaw_rate = out_.yaw_rate_radps;
     if (!shaper_.params().enabled() || guarded_) {

@@ -57,23 +57,6 @@
 
 namespace geoflight::planning {
 
-/// Adds an arbitrary force vector f to the accumulator through the influence interface: an
-/// influence at eta = 1e3 m, gamma = 2, eta_0 = +inf and k_r = |f| eta^3 has |f_r| = |f| by
-/// eq. (20), and its nearest point q - f/|f| gives the direction. It reports eta = 1e3, so it
-/// never lowers min_eta_m (the clearance stays the true obstacles'). It adds one to count().
-inline void add_force(RepulsionAccumulator& acc, const Eigen::Vector3d& f) noexcept {
-  const double n = f.norm();
-  if (!(n > 0.0) || !std::isfinite(n)) return;
-  constexpr double kEta = 1e3;
-  ObstacleInfluence o;
-  o.eta_m = kEta;
-  o.nearest_m = acc.query_point() - f / n;
-  o.params.k_r = n * kEta * kEta * kEta;
-  o.params.eta0_m = std::numeric_limits<double>::infinity();
-  o.params.gamma = 2;
-  acc.add(o);
-}
-
 struct LocalMinimumParams {
   /// Detection on the raw eq. (22) force. Looser than DynamicApf's default: an online,
   /// filtered repulsion settles into a minimum slowly, and 5 % of k_a = 0.5 is "no motion".
@@ -251,7 +234,7 @@ class LocalMinimumEscape {
     (*inner_)(q, acc);
     if (!core_.escaping()) return;
     const Eigen::Vector3d f_att = attractive_force(q, goal_, apf_.attractive);
-    add_force(acc, core_.vortex(f_att, acc.force(), acc.min_eta_m(), apf_.repulsive.eta0_m));
+    acc.add_force(core_.vortex(f_att, acc.force(), acc.min_eta_m(), apf_.repulsive.eta0_m));
   }
 
   const LocalMinimumEscapeCore& core() const noexcept { return core_; }

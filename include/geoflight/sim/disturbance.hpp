@@ -8,9 +8,12 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "geoflight/sim/rigid_body_state.hpp"
+#include "geoflight/state/rigid_body_state.hpp"
 
 namespace geoflight::sim {
+
+using state::ExternalWrench;
+using state::RigidBodyState;
 
 struct DisturbanceTerm {
   enum class Kind { kConstant, kSinusoid, kWindDrag };

@@ -26,10 +26,13 @@
 #include "geoflight/math/so3.hpp"
 #include "geoflight/model/inertia.hpp"
 #include "geoflight/model/quadrotor.hpp"
-#include "geoflight/model/wrench.hpp"
-#include "geoflight/sim/rigid_body_state.hpp"
+#include "geoflight/state/rigid_body_state.hpp"
+#include "geoflight/state/wrench.hpp"
 
 namespace geoflight::sim {
+
+using state::ExternalWrench;
+using state::RigidBodyState;
 
 struct SimParams {
   double dt_s = 1e-3;           ///< fixed RK4 step
@@ -95,7 +98,7 @@ class QuadrotorSim {
   /// the step: u_T (N) along -z_b and tau (N m, body). Non-finite components keep their
   /// previous value.
   template <class Disturbance>
-  void step_wrench(const model::Wrench& w, const Disturbance& disturbance) noexcept {
+  void step_wrench(const state::Wrench& w, const Disturbance& disturbance) noexcept {
     const Eigen::Vector4d u(w.tau_Nm.x(), w.tau_Nm.y(), w.tau_Nm.z(), w.u_T_N);
     for (int i = 0; i < 4; ++i)
       if (std::isfinite(u(i))) wrench_(i) = u(i);
@@ -105,30 +108,10 @@ class QuadrotorSim {
     integrate(disturbance);
   }
 
-  void step_wrench(const model::Wrench& w, const ExternalWrench& ext = {}) noexcept {
+  void step_wrench(const state::Wrench& w, const ExternalWrench& ext = {}) noexcept {
     step_wrench(w, ConstantWrench{ext});
   }
 
- private:
-  template <class Disturbance>
-  void integrate(const Disturbance& disturbance) noexcept {
-    const double h = params_.dt_s;
-    const Derivative k1 = derivative(t_, x_, disturbance);
-    const Derivative k2 = derivative(t_ + 0.5 * h, advance(x_, k1, 0.5 * h), disturbance);
-    const Derivative k3 = derivative(t_ + 0.5 * h, advance(x_, k2, 0.5 * h), disturbance);
-    const Derivative k4 = derivative(t_ + h, advance(x_, k3, h), disturbance);
-    const double w = h / 6.0;
-    x_.p += w * (k1.p + 2.0 * k2.p + 2.0 * k3.p + k4.p);
-    x_.v += w * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v);
-    x_.R += w * (k1.R + 2.0 * k2.R + 2.0 * k3.R + k4.R);
-    x_.omega += w * (k1.omega + 2.0 * k2.omega + 2.0 * k3.omega + k4.omega);
-    x_.rotor_speed_radps += w * (k1.rotor + 2.0 * k2.rotor + 2.0 * k3.rotor + k4.rotor);
-    x_.R = math::project_to_so3(x_.R, 1);  // R starts each step on SO(3): one iteration squares an O(dt^5) defect
-    t_ += h;
-    apply_ground();
-  }
-
- public:
   void step(const model::RotorVector& speed_cmd_radps, const ExternalWrench& w = {}) noexcept {
     step(speed_cmd_radps, ConstantWrench{w});
   }
@@ -154,6 +137,24 @@ class QuadrotorSim {
   const model::RotorVector& rotor_effectiveness() const noexcept { return effectiveness_; }
 
  private:
+  template <class Disturbance>
+  void integrate(const Disturbance& disturbance) noexcept {
+    const double h = params_.dt_s;
+    const Derivative k1 = derivative(t_, x_, disturbance);
+    const Derivative k2 = derivative(t_ + 0.5 * h, advance(x_, k1, 0.5 * h), disturbance);
+    const Derivative k3 = derivative(t_ + 0.5 * h, advance(x_, k2, 0.5 * h), disturbance);
+    const Derivative k4 = derivative(t_ + h, advance(x_, k3, h), disturbance);
+    const double w = h / 6.0;
+    x_.p += w * (k1.p + 2.0 * k2.p + 2.0 * k3.p + k4.p);
+    x_.v += w * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v);
+    x_.R += w * (k1.R + 2.0 * k2.R + 2.0 * k3.R + k4.R);
+    x_.omega += w * (k1.omega + 2.0 * k2.omega + 2.0 * k3.omega + k4.omega);
+    x_.rotor_speed_radps += w * (k1.rotor + 2.0 * k2.rotor + 2.0 * k3.rotor + k4.rotor);
+    x_.R = math::project_to_so3(x_.R, 1);  // R starts each step on SO(3): one iteration squares an O(dt^5) defect
+    t_ += h;
+    apply_ground();
+  }
+
   struct Derivative {
     Eigen::Vector3d p, v;
     Eigen::Matrix3d R;

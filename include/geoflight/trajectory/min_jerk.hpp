@@ -22,9 +22,11 @@
 #include <vector>
 
 #include "geoflight/math/constants.hpp"
-#include "geoflight/trajectory/reference.hpp"
+#include "geoflight/state/flat_reference.hpp"
 
 namespace geoflight::trajectory {
+
+using state::FlatReference;
 
 class MinJerkTrajectory {
  public:

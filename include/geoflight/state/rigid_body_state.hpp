@@ -1,10 +1,12 @@
 #pragma once
+// The vehicle's state and the external wrench on it: what the plant integrates, the controller
+// and the estimator read, and the planners start from.
 
 #include <Eigen/Core>
 
 #include "geoflight/model/quadrotor.hpp"
 
-namespace geoflight::sim {
+namespace geoflight::state {
 
 /// Full plant state. World frame NED for p and v; R is body(FRD)-to-world; omega in body.
 struct RigidBodyState {
@@ -26,4 +28,4 @@ struct ExternalWrench {
   Eigen::Vector3d tau_e_Nm = Eigen::Vector3d::Zero();
 };
 
-}  // namespace geoflight::sim
+}  // namespace geoflight::state

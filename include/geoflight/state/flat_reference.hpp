@@ -1,8 +1,9 @@
 #pragma once
+// The reference every planner hands the controller.
 
 #include <Eigen/Core>
 
-namespace geoflight::trajectory {
+namespace geoflight::state {
 
 /// A flat-output reference for the controller: world NED, SI units.
 struct FlatReference {
@@ -16,4 +17,4 @@ struct FlatReference {
   double yaw_acc = 0.0;   ///< rad/s^2
 };
 
-}  // namespace geoflight::trajectory
+}  // namespace geoflight::state

@@ -1,8 +1,10 @@
 #pragma once
+// The control command every layer passes on: the controller computes it, the allocation turns
+// it into rotor speeds, the plant (or an ideal actuator) applies it.
 
 #include <Eigen/Core>
 
-namespace geoflight::model {
+namespace geoflight::state {
 
 /// The control inputs of eq. (5): total thrust u_T along -z_b and torque tau in the body frame.
 struct Wrench {
@@ -10,4 +12,4 @@ struct Wrench {
   Eigen::Vector3d tau_Nm = Eigen::Vector3d::Zero();  ///< body frame (FRD)
 };
 
-}  // namespace geoflight::model
+}  // namespace geoflight::state
