@@ -11,15 +11,6 @@ std::set<std::string>& accepted_keys() {
 }
 
 namespace {
-std::string where(const std::string& file, const YAML::Node& n) {
-  std::ostringstream s;
-  s << file;
-  const YAML::Mark m = n.Mark();
-  if (m.line >= 0) s << ":" << m.line + 1 << ":" << m.column + 1;
-  else s << " (set on the command line)";
-  return s.str();
-}
-
 std::string shown(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return "nothing";
   if (n.IsScalar()) return "'" + n.Scalar() + "'";
@@ -46,12 +37,25 @@ std::string generic(const std::string& path) {
 }
 }  // namespace
 
-Section::Section(YAML::Node node, std::string path, std::string file)
-    : node_(std::move(node)), path_(std::move(path)), file_(std::move(file)) {
+Section::Section(YAML::Node node, std::string path, std::string file, const OverrideNodes* overrides)
+    : node_(std::move(node)), path_(std::move(path)), file_(std::move(file)), overrides_(overrides) {
   if (!node_.IsMap()) {
-    throw ScenarioError(where(file_, node_) + ": key '" + (path_.empty() ? "<top level>" : path_) +
+    throw ScenarioError(where(node_) + ": key '" + (path_.empty() ? "<top level>" : path_) +
                         "': expected a mapping of keys, got " + shown(node_));
   }
+}
+
+std::string Section::where(const YAML::Node& at) const {
+  if (overrides_) {
+    const std::string origin = overrides_->origin_of(at);
+    if (!origin.empty()) return origin;
+  }
+  std::ostringstream s;
+  s << file_;
+  const YAML::Mark m = at.Mark();
+  if (m.line >= 0) s << ":" << m.line + 1 << ":" << m.column + 1;
+  else s << " (set on the command line)";
+  return s.str();
 }
 
 std::string Section::full(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
@@ -74,7 +78,7 @@ void Section::fail(const std::string& key, const std::string& expected) const {
 
 void Section::fail_at(const YAML::Node& at, const std::string& key, const std::string& expected) const {
   const YAML::Node n = node_[key];
-  throw ScenarioError(where(file_, at) + ": key '" + full(key) + "': expected " + expected + ", got " + shown(n));
+  throw ScenarioError(where(at) + ": key '" + full(key) + "': expected " + expected + ", got " + shown(n));
 }
 
 double Section::to_number(const YAML::Node& n, const std::string& key, double lo, double hi) const {
@@ -172,10 +176,8 @@ Eigen::Vector3d Section::vec3_or(const std::string& key, const Eigen::Vector3d& 
 }
 
 Eigen::Vector3d Section::vec3(const std::string& key, double lo, double hi) const {
-  if (!has(key)) {
-    get(key);
-    fail_at(node_, key, "a list of 3 numbers (required)");
-  }
+  get(key);
+  if (!has(key)) fail_at(node_, key, "a list of 3 numbers (required)");
   return vec3_or(key, Eigen::Vector3d::Zero(), lo, hi);
 }
 
@@ -183,7 +185,19 @@ Section Section::child(const std::string& key) const {
   const YAML::Node n = get(key);
   if (!n.IsDefined() || n.IsNull()) fail_at(node_, key, "a mapping (required)");
   if (!n.IsMap()) fail_at(n, key, "a mapping of keys");
-  return Section(n, full(key), file_);
+  return Section(n, full(key), file_, overrides_);
+}
+
+std::optional<Section> Section::optional_child(const std::string& key) const {
+  const YAML::Node n = get(key);
+  if (!n.IsDefined() || n.IsNull()) return std::nullopt;
+  if (!n.IsMap()) fail_at(n, key, "a mapping of keys");
+  return Section(n, full(key), file_, overrides_);
+}
+
+Section Section::child_or_empty(const std::string& key) const {
+  if (std::optional<Section> given = optional_child(key)) return *given;
+  return Section(YAML::Node(YAML::NodeType::Map), full(key), file_, overrides_);
 }
 
 std::vector<Section> Section::list(const std::string& key) const {
@@ -193,8 +207,8 @@ std::vector<Section> Section::list(const std::string& key) const {
   if (!n.IsSequence()) fail_at(n, key, "a list");
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string p = full(key) + "[" + std::to_string(i) + "]";
-    if (!n[i].IsMap()) throw ScenarioError(where(file_, n[i]) + ": key '" + p + "': expected a mapping of keys, got " + shown(n[i]));
-    out.emplace_back(n[i], p, file_);
+    if (!n[i].IsMap()) throw ScenarioError(where(n[i]) + ": key '" + p + "': expected a mapping of keys, got " + shown(n[i]));
+    out.emplace_back(n[i], p, file_, overrides_);
   }
   return out;
 }
@@ -225,7 +239,10 @@ void Section::finish() const {
     if (!used_.count(k)) {
       std::string known;
       for (const auto& u : used_) known += (known.empty() ? "" : ", ") + u;
-      throw ScenarioError(where(file_, kv.first) + ": key '" + full(k) + "': unknown key, expected one of: " + known +
+      // A key --set added has no position of its own: its value tells which override it was.
+      const bool from_command_line = overrides_ && !overrides_->origin_of(kv.second).empty();
+      throw ScenarioError(where(from_command_line ? kv.second : kv.first) + ": key '" + full(k) +
+                          "': unknown key, expected one of: " + known +
                           " (docs/scenario_reference.md lists every key)");
     }
   }

@@ -1,16 +1,19 @@
 #pragma once
 // Strict, typed reading of a YAML mapping: every key that is read is recorded, so that
-// finish() can reject the unknown ones, and every error names the file, line, column and the
-// full key path with what was expected.
+// finish() can reject the unknown ones and list the known ones, and every error names where
+// the value came from (file:line:col, or the --set that put it there), the full key path and
+// what was expected.
 
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "geoflight/scenario/scenario.hpp"
+#include "overrides.hpp"
 
 namespace geoflight::scenario::detail {
 
@@ -19,9 +22,12 @@ std::set<std::string>& accepted_keys();
 
 class Section {
  public:
-  Section(YAML::Node node, std::string path, std::string file);
+  /// `overrides` (may be null) names the nodes --set put into the tree; it must outlive the
+  /// section and every section read from it.
+  Section(YAML::Node node, std::string path, std::string file, const OverrideNodes* overrides = nullptr);
 
-  bool has(const std::string& key) const;
+  // Each reader records `key` as known, whether or not the file gives it. A value that is
+  // absent or empty (YAML null) is the fallback.
   double number(const std::string& key, double lo, double hi) const;
   double number_or(const std::string& key, double fallback, double lo, double hi) const;
   int integer_or(const std::string& key, int fallback, int lo, int hi) const;
@@ -33,12 +39,21 @@ class Section {
   std::vector<double> numbers_or(const std::string& key, std::size_t n_min, std::size_t n_max,
                                  const std::vector<double>& fallback) const;
   Section child(const std::string& key) const;  ///< a required mapping
+  /// An optional mapping: nothing when the key is absent or empty (`log:` with nothing under
+  /// it), which means all defaults.
+  std::optional<Section> optional_child(const std::string& key) const;
+  /// An optional mapping read as an empty one (every key its default) when absent or empty.
+  Section child_or_empty(const std::string& key) const;
   /// A sequence of mappings (empty when absent).
   std::vector<Section> list(const std::string& key) const;
   /// A sequence of 3-vectors.
   std::vector<Eigen::Vector3d> vec3_list(const std::string& key, double lo, double hi) const;
 
-  /// Throws on every key of the mapping that no call above asked for.
+  /// Whether the file gives `key` a value (not absent, not empty). A question only: it does
+  /// not record the key as known.
+  bool has(const std::string& key) const;
+
+  /// Throws on every key of the mapping that no reader above asked for, listing those that were.
   void finish() const;
 
   [[noreturn]] void fail(const std::string& key, const std::string& expected) const;
@@ -49,10 +64,13 @@ class Section {
  private:
   YAML::Node get(const std::string& key) const;
   std::string full(const std::string& key) const;
+  /// "file:line:col", or "--set 'spec'" for a node an override put into the tree.
+  std::string where(const YAML::Node& at) const;
   double to_number(const YAML::Node& n, const std::string& key, double lo, double hi) const;
 
   YAML::Node node_;
-  std::string path_, file_, list_path_;
+  std::string path_, file_;
+  const OverrideNodes* overrides_;
   mutable std::set<std::string> used_;
 };
 
