@@ -51,6 +51,24 @@ std::string replace(std::string s, const std::string& from, const std::string& t
   EXPECT_NE(at, std::string::npos) << from;
   return s.replace(at, from.size(), to);
 }
+
+struct Case {
+  const char* what;
+  std::string yaml;
+  std::string key;
+  int line;
+};
+
+/// Each case exits with code 2 and names bad.yaml:line: and the key with what was expected.
+void expect_each_rejected(const std::vector<Case>& cases) {
+  for (const Case& c : cases) {
+    const Result r = run_uav_sim(c.yaml);
+    EXPECT_EQ(r.exit_code, 2) << c.what << ": " << r.err;
+    EXPECT_NE(r.err.find("bad.yaml:" + std::to_string(c.line) + ":"), std::string::npos) << c.what << ": " << r.err;
+    EXPECT_NE(r.err.find("'" + c.key + "'"), std::string::npos) << c.what << ": " << r.err;
+    EXPECT_NE(r.err.find("expected"), std::string::npos) << c.what << ": " << r.err;
+  }
+}
 }  // namespace
 
 TEST(ScenarioErrors, TheGoodFileFlies) {
@@ -59,12 +77,6 @@ TEST(ScenarioErrors, TheGoodFileFlies) {
 }
 
 TEST(ScenarioErrors, EachErrorClassNamesFileLineColumnAndKey) {
-  struct Case {
-    const char* what;
-    std::string yaml;
-    std::string key;
-    int line;
-  };
   const std::vector<Case> cases = {
       {"unknown key", replace(kGood, "  mass_kg: 1.52", "  mass_kgg: 1.52"), "vehicle.mass_kgg", 3},
       {"wrong type", replace(kGood, "mass_kg: 1.52", "mass_kg: heavy"), "vehicle.mass_kg", 3},
@@ -80,13 +92,7 @@ TEST(ScenarioErrors, EachErrorClassNamesFileLineColumnAndKey) {
       {"start below ground", std::string(kGood) + "start:\n  position_m: [0, 0, 3]\n", "start.position_m", 14},
       {"altimeter cone", std::string(kGood) + "altimeter:\n  half_cone_deg: 90\n", "altimeter.half_cone_deg", 14},
   };
-  for (const Case& c : cases) {
-    const Result r = run_uav_sim(c.yaml);
-    EXPECT_EQ(r.exit_code, 2) << c.what << ": " << r.err;
-    EXPECT_NE(r.err.find("bad.yaml:" + std::to_string(c.line) + ":"), std::string::npos) << c.what << ": " << r.err;
-    EXPECT_NE(r.err.find("'" + c.key + "'"), std::string::npos) << c.what << ": " << r.err;
-    EXPECT_NE(r.err.find("expected"), std::string::npos) << c.what << ": " << r.err;
-  }
+  expect_each_rejected(cases);
 }
 
 TEST(ScenarioErrors, BrokenYamlAndMissingFilesAreBadInput) {
@@ -101,4 +107,68 @@ TEST(ScenarioErrors, BrokenYamlAndMissingFilesAreBadInput) {
 TEST(ScenarioErrors, BareNamesAreFoundInTheDataDirectory) {
   const std::string p = geoflight::scenario::resolve_scenario_path("free_flight.yaml");
   EXPECT_TRUE(fs::exists(p)) << p;
+}
+
+// An empty optional section (`log:` with nothing under it, YAML null) is "all defaults". On
+// 69ad7f3 uav_sim rejected it with "unknown key 'log'": the loader skipped a null section
+// without recording its key. (Every section is checked in-process in test_scenario_loader.cpp.)
+TEST(ScenarioErrors, AnEmptyOptionalSectionFlies) {
+  const Result r = run_uav_sim(std::string(kGood) + "log:\nestimator:\nfaults:\n");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+// The list printed with an unknown top-level key names every top-level key the loader
+// accepts. On 69ad7f3 it named only the sections present in the file or read as lists
+// (log, estimator, faults, plant, start, lidar, map were missing from it).
+TEST(ScenarioErrors, AnUnknownTopLevelKeyListsEveryAcceptedKey) {
+  const Result r = run_uav_sim(std::string(kGood) + "bogus: 1\n");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("bad.yaml:13:1: key 'bogus': unknown key"), std::string::npos) << r.err;
+  const auto from = r.err.find("expected one of: ");
+  ASSERT_NE(from, std::string::npos) << r.err;
+  const std::string list = r.err.substr(from, r.err.find(" (docs", from) - from) + ",";
+  for (const char* key : {"frame", "name", "vehicle", "plant", "controller", "simulator", "start", "mission",
+                          "obstacles", "lidar", "altimeter", "map", "disturbances", "estimator", "faults", "log"})
+    EXPECT_NE(list.find(std::string(" ") + key + ","), std::string::npos) << key << " missing from: " << list;
+}
+
+// A vehicle that validate() rejects is reported at the key that made it invalid. On 69ad7f3
+// every such failure was reported under 'vehicle.mass_kg' (at the mass's line).
+TEST(ScenarioErrors, AnInvalidVehicleNamesTheKeyThatFailed) {
+  const std::string rotors_in_a_row =
+      "  rotors: [{angle_deg: 0}, {angle_deg: 0}, {angle_deg: 0}, {angle_deg: 0}]\n";
+  const std::vector<Case> cases = {
+      {"inertia not positive definite",
+       replace(kGood, "  mass_kg: 1.52\n", "  mass_kg: 1.52\n  inertia_kgm2: [0.03, -0.04, 0.09]\n"),
+       "vehicle.inertia_kgm2", 4},
+      {"plant inertia not symmetric",
+       std::string(kGood) + "plant:\n  inertia_kgm2: [0.03, 0.01, 0, 0, 0.04, 0, 0, 0, 0.09]\n",
+       "plant.inertia_kgm2", 14},
+      {"singular rotor layout", replace(kGood, "  mass_kg: 1.52\n", "  mass_kg: 1.52\n" + rotors_in_a_row),
+       "vehicle.rotors", 4},
+      {"rotor speeds", replace(kGood, "  mass_kg: 1.52\n", "  mass_kg: 1.52\n  rotor: {speed_min_radps: 5000}\n"),
+       "vehicle.rotor.speed_min_radps", 4},
+  };
+  expect_each_rejected(cases);
+}
+
+// A wrong --set value is reported as coming from the command line, naming the --set. On
+// 69ad7f3 it was reported at "bad.yaml:1:1" (the position inside the parsed value string).
+TEST(ScenarioErrors, AWrongOverrideNamesTheCommandLine) {
+  struct Override {
+    std::string set;
+    std::string key;
+  };
+  const std::vector<Override> overrides = {
+      {"vehicle.mass_kg=heavy", "vehicle.mass_kg"},
+      {"mission.waypoints.1.t_s=-5", "mission.waypoints[1].t_s"},
+      {"start.position_m=[0,0]", "start.position_m"},
+      {"controller.K_pp=[1,1,1]", "controller.K_pp"},
+  };
+  for (const Override& c : overrides) {
+    const Result r = run_uav_sim(kGood, "--set '" + c.set + "'");
+    EXPECT_EQ(r.exit_code, 2) << c.set << ": " << r.err;
+    EXPECT_NE(r.err.find("--set '" + c.set + "': key '" + c.key + "': "), std::string::npos) << c.set << ": " << r.err;
+    EXPECT_EQ(r.err.find("bad.yaml:1:1"), std::string::npos) << c.set << ": " << r.err;
+  }
 }
