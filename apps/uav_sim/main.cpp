@@ -12,7 +12,7 @@
 #include <string_view>
 
 #include "geoflight/scenario/scenario.hpp"
-#include "geoflight/sim/runner.hpp"
+#include "geoflight/runner/runner.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "geoflight/scenario/scenario.hpp"
-#include "geoflight/sim/runner.hpp"
+#include "geoflight/runner/runner.hpp"
 
 using namespace geoflight;
 

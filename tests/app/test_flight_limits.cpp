@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "geoflight/scenario/scenario.hpp"
-#include "geoflight/sim/runner.hpp"
+#include "geoflight/runner/runner.hpp"
 #include "log_table.hpp"
 
 using namespace geoflight;

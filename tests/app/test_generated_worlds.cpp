@@ -23,7 +23,7 @@
 
 #include "geoflight/scenario/scenario.hpp"
 #include "geoflight/scenario/world_generator.hpp"
-#include "geoflight/sim/runner.hpp"
+#include "geoflight/runner/runner.hpp"
 #include "geoflight/world/obstacle_world.hpp"
 #include "log_table.hpp"
 

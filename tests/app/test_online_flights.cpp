@@ -11,7 +11,7 @@
 #include "geoflight/world/obstacle_world.hpp"
 
 #include "geoflight/scenario/scenario.hpp"
-#include "geoflight/sim/runner.hpp"
+#include "geoflight/runner/runner.hpp"
 #include "log_table.hpp"
 
 using namespace geoflight;

@@ -4,8 +4,8 @@
 #
 # 1. `cmake --install BUILD_DIR --prefix WORK_DIR/prefix`, and the installed layout.
 # 2. The installed geoflight::core headers (math, model, control, estimation, planning,
-#    trajectory, sim; not sim/runner.hpp, which is world-layer) include no FCL, OctoMap,
-#    yaml-cpp, Embree, tinyobjloader or CLI11 header.
+#    trajectory, sim) include no FCL, OctoMap, yaml-cpp, Embree, tinyobjloader or CLI11
+#    header.
 # 3. examples/fixed_rate_loop is configured against the prefix alone (CMAKE_PREFIX_PATH),
 #    built and run (exit 0: final error below 1 cm); its compile commands hold no include path
 #    of those libraries and its compiler depfile (the header closure) none of their headers.
@@ -128,7 +128,6 @@ foreach(d IN LISTS core_dirs)
   file(GLOB_RECURSE hs RELATIVE "${prefix}/include" "${prefix}/include/geoflight/${d}/*.hpp" "${prefix}/include/geoflight/${d}/*.h")
   list(APPEND core_headers ${hs})
 endforeach()
-list(REMOVE_ITEM core_headers "geoflight/sim/runner.hpp")
 list(SORT core_headers)
 if(NOT core_headers)
   message(FATAL_ERROR "no geoflight::core headers under ${prefix}/include/geoflight")
@@ -141,7 +140,7 @@ foreach(h IN LISTS core_headers)
     if(line MATCHES "[<\"](${forbidden})")
       list(APPEND offenders "${h}: ${line}")
     endif()
-    if(line MATCHES "geoflight/(world|scenario|sensors|mapping|io)/|geoflight/sim/runner.hpp")
+    if(line MATCHES "geoflight/(world|scenario|sensors|mapping|io|runner)/")
       list(APPEND layering "${h}: ${line}")
     endif()
   endforeach()

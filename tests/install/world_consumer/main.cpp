@@ -5,7 +5,7 @@
 #include <exception>
 
 #include "geoflight/scenario/scenario.hpp"
-#include "geoflight/sim/runner.hpp"
+#include "geoflight/runner/runner.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -1,4 +1,4 @@
-#include "geoflight/sim/runner.hpp"
+#include "geoflight/runner/runner.hpp"
 
 #include <charconv>
 #include <chrono>
