@@ -43,6 +43,7 @@ find_package(octomap REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 file(GLOB_RECURSE GEOFLIGHT_WORLD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(geoflight_world ${GEOFLIGHT_WORLD_SOURCES})
@@ -51,7 +52,10 @@ set_target_properties(geoflight_world PROPERTIES EXPORT_NAME world POSITION_INDE
 target_link_libraries(geoflight_world
   PUBLIC geoflight_core
   PRIVATE fcl octomap octomath yaml-cpp embree tinyobjloader::tinyobjloader
-          $<BUILD_INTERFACE:geoflight_build_flags>)
+          $<BUILD_INTERFACE:geoflight_build_flags>
+          # Header-only, used by src/runner/summary_json.cpp alone: nothing to link, so the
+          # installed package neither exports nor looks for it.
+          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_include_directories(geoflight_world PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 # The installed tree knows where its data files are; the build tree uses the source's data/.
 target_compile_definitions(geoflight_world PRIVATE

@@ -7,7 +7,7 @@ GEOFLIGHT_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 GEOFLIGHT_PACKAGES=(
   cmake g++ make clang libclang-rt-14-dev
   libeigen3-dev libfcl-dev libccd-dev liboctomap-dev libyaml-cpp-dev libembree-dev
-  libtinyobjloader-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
+  libtinyobjloader-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   python3 python3-matplotlib python3-numpy python3-yaml
 )
 

@@ -1,0 +1,89 @@
+#pragma once
+// The flight monitor: how a flight ends, one small check per way (the way RotorPy's
+// simulate.py keeps its exit conditions). In the loop, after each plant step: diverged
+// (a non-finite state or |p| > 1e5 m) and collision (clearance <= 0 against the true world)
+// stop the run; goals are counted as they are reached and ground touches as they happen. At
+// the end: success (every goal reached and the final error within the tolerance), stuck (a
+// planner stalled in a local minimum), else timeout.
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "geoflight/math/finite.hpp"
+#include "geoflight/scenario/scenario.hpp"
+#include "geoflight/sim/rigid_body_state.hpp"
+#include "geoflight/world/obstacle_world.hpp"
+
+namespace geoflight::sim::detail {
+
+enum class ExitStatus { kFlying, kSuccess, kCollision, kDiverged, kStuck, kTimeout };
+
+/// summary.json's `status`: "success", "collision", "diverged", "stuck", "timeout" ("flying"
+/// while the flight goes on).
+const char* status_text(ExitStatus status) noexcept;
+
+class FlightMonitor {
+ public:
+  /// `world` (the true obstacles) must outlive the monitor.
+  FlightMonitor(const scenario::Scenario& sc, const world::ObstacleWorld& world);
+
+  /// The checks that end a flight early, on the state x after a step; kFlying if none did.
+  ExitStatus in_flight(const RigidBodyState& x) noexcept {
+    if (diverged(x)) return ExitStatus::kDiverged;
+    if (collided(x)) return ExitStatus::kCollision;
+    return ExitStatus::kFlying;
+  }
+  /// The status of a flight that ran to its end with final position p.
+  ExitStatus at_end(const Eigen::Vector3d& p, bool planner_stuck) const noexcept;
+
+  /// Counts the current goal reached when p is within the tolerance at time t; true if it
+  /// was, and there is a next goal (current_goal()).
+  bool track_goal(const Eigen::Vector3d& p, double t_s) noexcept {
+    if (goal_index_ >= goals_.size() || (p - goals_[goal_index_]).squaredNorm() >= goal_tolerance_sq_) return false;
+    ++goal_index_;
+    if (goal_index_ == goals_.size()) time_to_goal_s_ = t_s;
+    return goal_index_ < goals_.size();
+  }
+  /// Counts a touch-down at time t after lift-off that is not a landing at the current goal.
+  void track_ground_contact(bool in_contact, const Eigen::Vector3d& p, double t_s) noexcept {
+    if (in_contact && airborne_ && !was_in_contact_) touched_down(p, t_s);
+    if (!in_contact) airborne_ = true;
+    was_in_contact_ = in_contact;
+  }
+
+  /// The goal being flown to (the last one once all are reached).
+  const Eigen::Vector3d& current_goal() const noexcept { return goals_[std::min(goal_index_, goals_.size() - 1)]; }
+  int goals_reached() const noexcept { return static_cast<int>(goal_index_); }
+  double time_to_goal_s() const noexcept { return time_to_goal_s_; }  ///< < 0: never
+  /// Signed clearance of the vehicle's sphere at the last check (+inf without obstacles).
+  double clearance_m() const noexcept { return clearance_m_; }
+  double min_clearance_m() const noexcept { return min_clearance_m_; }  ///< +inf until checked
+  bool has_obstacles() const noexcept { return world_.size() > 0; }
+  int ground_touches() const noexcept { return ground_touches_; }
+  double first_touch_s() const noexcept { return first_touch_s_; }  ///< < 0: none
+
+ private:
+  static bool diverged(const RigidBodyState& x) noexcept {
+    return !math::all_finite(x.p, x.v, x.R, x.omega, x.rotor_speed_radps) || x.p.squaredNorm() > 1e10;
+  }
+  bool collided(const RigidBodyState& x) noexcept {
+    if (!has_obstacles()) return false;
+    clearance_m_ = world_.min_distance(x.p, vehicle_radius_m_);
+    min_clearance_m_ = std::min(min_clearance_m_, clearance_m_);
+    return clearance_m_ <= 0.0;  // signed: a centre inside an obstacle is already negative
+  }
+  void touched_down(const Eigen::Vector3d& p, double t_s) noexcept;
+
+  const world::ObstacleWorld& world_;
+  const std::vector<Eigen::Vector3d>& goals_;
+  double goal_tolerance_m_, goal_tolerance_sq_, vehicle_radius_m_;
+  std::size_t goal_index_ = 0;
+  double time_to_goal_s_ = -1.0;
+  double clearance_m_ = INFINITY, min_clearance_m_ = INFINITY;
+  bool airborne_ = false, was_in_contact_ = false;
+  int ground_touches_ = 0;
+  double first_touch_s_ = -1.0;
+};
+
+}  // namespace geoflight::sim::detail

@@ -1,0 +1,46 @@
+#pragma once
+// apf_online's sensing: the planar lidar and the downward altimeter cast from the true pose
+// against the true world (and the ground), their returns inserted into the occupancy map
+// the planner sees. The scans run at their own rates, not at a whole number of steps.
+
+#include <memory>
+#include <vector>
+
+#include "fault_injection.hpp"
+#include "geoflight/mapping/occupancy_map.hpp"
+#include "geoflight/scenario/scenario.hpp"
+#include "geoflight/sensors/lidar.hpp"
+#include "geoflight/sim/rigid_body_state.hpp"
+#include "geoflight/world/obstacle_world.hpp"
+
+namespace geoflight::sim::detail {
+
+class OnlineSensing {
+ public:
+  /// Builds the ray-casting scenes (the obstacles' meshes, plus the ground when it is on) and
+  /// an empty map.
+  OnlineSensing(const scenario::Scenario& sc, const world::ObstacleWorld& world);
+
+  /// The scans due by time t, from the true pose `truth`, into the map; the lidar's through
+  /// `faults`. One scan a second, thinned, is kept in `hits` for the plots.
+  void sense(double t_s, const RigidBodyState& truth, LidarFaultInjector& faults, std::vector<Eigen::Vector3d>& hits);
+
+  const mapping::OccupancyMap& map() const noexcept { return *map_; }
+  /// Mean wall time of casting one lidar scan, and of inserting one into the map, in µs.
+  double lidar_scan_us() const noexcept { return scans_ ? 1e6 * lidar_time_s_ / scans_ : 0.0; }
+  double map_update_us() const noexcept { return scans_ ? 1e6 * map_time_s_ / scans_ : 0.0; }
+
+ private:
+  void scan_lidar(const RigidBodyState& truth, LidarFaultInjector& faults, std::vector<Eigen::Vector3d>& hits);
+
+  double lidar_period_s_, altimeter_period_s_;
+  std::unique_ptr<sensors::LidarScanner> lidar_;
+  std::unique_ptr<sensors::LidarScanner> altimeter_;  ///< null without mission.online.altimeter
+  std::unique_ptr<mapping::OccupancyMap> map_;
+  sensors::Scan scan_, altimeter_scan_;
+  double next_scan_s_ = 0.0, next_altimeter_s_ = 0.0;
+  double lidar_time_s_ = 0.0, map_time_s_ = 0.0;
+  long long scans_ = 0;
+};
+
+}  // namespace geoflight::sim::detail
