@@ -25,17 +25,6 @@
 
 namespace geoflight::sim::detail {
 
-/// The offline and dynamic planners' view of the known obstacles: the nearest point of each
-/// (WorldApfSource) or all their surface points (the paper's "all points" mode).
-struct KnownObstacles {
-  const world::WorldApfSource* nearest = nullptr;
-  const world::AllPointsApfSource* all_points = nullptr;
-  void operator()(const Eigen::Vector3d& q, planning::RepulsionAccumulator& acc) const noexcept {
-    if (all_points) (*all_points)(q, acc);
-    else (*nearest)(q, acc);
-  }
-};
-
 /// The dynamic APF's parameters for a scenario: its v_d shaped within the flight envelope and,
 /// while the local-minimum escape is on (apf_online), the planner's own stuck window disabled.
 planning::DynamicApfParams dynamic_apf_params(const scenario::Scenario& sc,
@@ -79,6 +68,17 @@ class Mission {
   double apf_query_us() const noexcept { return apf_cycles_ ? 1e6 * apf_time_s_ / apf_cycles_ : 0.0; }
 
  private:
+  /// The offline and dynamic planners' view of the known obstacles: the nearest point of each
+  /// (WorldApfSource) or all their surface points (the paper's "all points" mode).
+  struct KnownObstacles {
+    const world::WorldApfSource* nearest = nullptr;
+    const world::AllPointsApfSource* all_points = nullptr;
+    void operator()(const Eigen::Vector3d& q, planning::RepulsionAccumulator& acc) const noexcept {
+      if (all_points) (*all_points)(q, acc);
+      else (*nearest)(q, acc);
+    }
+  };
+
   void plan_waypoints();
   void plan_chart(const std::optional<model::FlightEnvelope>& envelope);
   void build_online(const world::ObstacleWorld& world);
