@@ -182,6 +182,10 @@ const OnlineRepulsion& OnlineApfSource::update(const Eigen::Vector3d& q, double 
   }
   const double n = last_.filtered.norm();
   if (n > p_.max_force) last_.filtered *= p_.max_force / n;
+  // With no voxel in range the low-pass decays geometrically toward zero and would reach
+  // subnormal numbers (1e-310 after ~70 s): slow arithmetic in the loop and unreadable to most
+  // CSV readers. A force below 1e-12 is no force.
+  if (n < 1e-12) last_.filtered.setZero();
   return last_;
 }
 

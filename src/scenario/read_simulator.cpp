@@ -14,8 +14,8 @@ void read_simulator(const Section& s, Scenario& sc) {
   sc.seed = static_cast<std::uint64_t>(s.number_or("seed", 1, 0, 9.007199254740992e15));
 }
 
-sim::RigidBodyState read_start(const Section& s) {
-  sim::RigidBodyState x;
+state::RigidBodyState read_start(const Section& s) {
+  state::RigidBodyState x;
   x.p = s.vec3_or("position_m", Eigen::Vector3d::Zero(), -kBig, kBig);
   x.v = s.vec3_or("velocity_mps", Eigen::Vector3d::Zero(), -1e3, 1e3);
   const Eigen::Vector3d rpy = s.vec3_or("roll_pitch_yaw_deg", Eigen::Vector3d::Zero(), -360, 360) * kDeg;

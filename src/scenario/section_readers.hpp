@@ -30,7 +30,7 @@ void check_controller_rates(const Section& top, const Scenario& sc);
 
 // simulator: and start: (read_simulator.cpp)
 void read_simulator(const Section& s, Scenario& sc);
-sim::RigidBodyState read_start(const Section& s);
+state::RigidBodyState read_start(const Section& s);
 /// With the ground on, the start must be on or above it.
 void check_start_above_ground(const Section& top, const Scenario& sc);
 

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -20,7 +21,8 @@ class LogTable {
     std::getline(in, line);  // header
     while (std::getline(in, line)) {
       std::stringstream ss(line);
-      for (std::string cell; std::getline(ss, cell, ',');) values_.push_back(std::stod(cell));
+      // strtod, not stod: a subnormal number is a valid entry (stod throws out_of_range on it).
+      for (std::string cell; std::getline(ss, cell, ',');) values_.push_back(std::strtod(cell.c_str(), nullptr));
     }
   }
 

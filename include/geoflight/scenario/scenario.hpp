@@ -143,7 +143,7 @@ struct Scenario {
   control::ControllerParams controller;
   sim::SimParams sim;
   double duration_s = 20.0;
-  sim::RigidBodyState start;
+  state::RigidBodyState start;
   Mission mission;
   sim::Disturbances disturbances;
   std::vector<world::Obstacle> obstacles;

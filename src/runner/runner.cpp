@@ -1,0 +1,240 @@
+// sim::run: the closed loop. It owns time (step k, t = k dt at the plant's fixed step) and the
+// rates, and wires one step in one direction, each part in its own file:
+//   mission set-up and reference    mission.hpp (mission_setup.cpp, mission_reference.cpp),
+//                                   online_sensing.hpp (apf_online's lidar, altimeter, map)
+//   fault injection                 fault_injection.hpp
+//   controller and allocation       here (control_cycle)
+//   on-board estimators             onboard_estimation.hpp
+//   flight monitor (exit status)    flight_monitor.hpp
+//   statistics                      flight_statistics.hpp
+//   log.csv                         flight_log.hpp
+//   summary and summary.json        flight_summary.hpp, summary_json.cpp
+
+#include "geoflight/runner/runner.hpp"
+
+#include <chrono>
+#include <optional>
+
+#include "fault_injection.hpp"
+#include "flight_log.hpp"
+#include "flight_monitor.hpp"
+#include "flight_statistics.hpp"
+#include "flight_summary.hpp"
+#include "loop_rates.hpp"
+#include "mission.hpp"
+#include "onboard_estimation.hpp"
+#include "geoflight/control/geometric_controller.hpp"
+#include "geoflight/model/allocation.hpp"
+#include "geoflight/model/flight_envelope.hpp"
+#include "geoflight/sim/quadrotor_sim.hpp"
+#include "geoflight/world/obstacle_world.hpp"
+
+namespace geoflight::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace detail;
+
+world::ObstacleWorld build_world(const scenario::Scenario& sc) {
+  world::ObstacleWorld world;
+  for (const world::Obstacle& o : sc.obstacles) world.add(o);
+  return world;
+}
+
+std::optional<model::FlightEnvelope> mission_envelope(const scenario::Scenario& sc) {
+  if (!sc.mission.limits_enabled) return std::nullopt;
+  return model::flight_envelope(sc.vehicle, sc.mission.limits);
+}
+
+/// The loop and its parts, built before the first step (everything that allocates).
+class ClosedLoop {
+ public:
+  ClosedLoop(const scenario::Scenario& sc, const RunOptions& options, RunResult& result);
+
+  /// Flies to the end or to the first exit condition; how it ended.
+  FlightEnd fly();
+  Summary summarize(const FlightEnd& end) const {
+    return detail::summarize(sc_, end, stats_, monitor_, mission_, estimation_ ? &*estimation_ : nullptr,
+                             envelope_.has_value());
+  }
+  /// apf_online: the map's occupied voxel centres at the end.
+  void map_voxels(std::vector<Eigen::Vector3d>& out) const {
+    if (mission_.sensing()) mission_.sensing()->map().occupied_voxel_centers(out);
+  }
+
+ private:
+  ExitStatus step(long long k);
+  const control::ControllerOutput& control_cycle(const state::RigidBodyState& x);
+  void log_row(double t_next);
+
+  const scenario::Scenario& sc_;
+  const RunOptions& options_;
+  RunResult& result_;
+  const double dt_;
+  const long long n_steps_;
+  const world::ObstacleWorld world_;
+  const std::optional<model::FlightEnvelope> envelope_;
+  Mission mission_;
+  // The controller keeps its own command limits (from the rotors) with ideal actuators too: an
+  // unbounded torque from the snap of a raw APF fit (filter off, every waypoint: 1e5 N m)
+  // spins the body faster than any fixed-step integrator follows.
+  control::GeometricController ctrl_;
+  const model::Allocator alloc_;
+  QuadrotorSim plant_;
+  const int inner_every_, outer_every_;
+  std::optional<OnboardEstimation> estimation_;
+  FlightLog log_;
+  FlightStatistics stats_;
+  FlightMonitor monitor_;
+  FaultInjection faults_;
+  StepPhase planner_phase_, inner_phase_, outer_phase_, log_phase_, progress_phase_;
+  state::FlatReference ref_;
+  model::AllocationResult cmd_;
+};
+
+ClosedLoop::ClosedLoop(const scenario::Scenario& sc, const RunOptions& options, RunResult& result)
+    : sc_(sc),
+      options_(options),
+      result_(result),
+      dt_(sc.sim.dt_s),
+      n_steps_(std::llround((options.duration_s > 0.0 ? options.duration_s : sc.duration_s) / dt_)),
+      world_(build_world(sc)),
+      envelope_(mission_envelope(sc)),
+      mission_(sc, world_, envelope_, dt_),
+      ctrl_(sc.vehicle, sc.controller),
+      alloc_(sc.vehicle),
+      plant_(sc.plant, sc.sim),
+      inner_every_(steps_per(sc.controller.inner_rate_hz, dt_)),
+      outer_every_(steps_per(sc.controller.outer_rate_hz, dt_)),
+      estimation_(sc.estimator.enabled ? std::make_optional<OnboardEstimation>(sc, dt_ * inner_every_) : std::nullopt),
+      log_(result.log, sc.estimator.enabled, sc.mission.kind != scenario::MissionKind::kWaypoints,
+           static_cast<std::size_t>(n_steps_ / steps_per(sc.log_rate_hz, dt_) + 2)),
+      stats_(n_steps_, dt_, mission_.dynamic() && !envelope_ ? mission_.planner_every() * dt_ : dt_),
+      monitor_(sc, world_),
+      faults_(sc),
+      planner_phase_(mission_.planner_every()),
+      inner_phase_(inner_every_),
+      outer_phase_(outer_every_),
+      log_phase_(steps_per(sc.log_rate_hz, dt_)),
+      progress_phase_(std::max<long long>(1, n_steps_ / 100)),
+      cmd_(alloc_.allocate(state::Wrench{0.0, Eigen::Vector3d::Zero()})) {
+  plant_.reset(sc.start);
+}
+
+FlightEnd ClosedLoop::fly() {
+  long long k = 0;
+  ExitStatus status = ExitStatus::kFlying;
+  for (; k < n_steps_; ++k) {
+    status = step(k);
+    if (status != ExitStatus::kFlying) {
+      ++k;  // the step that ended the flight was taken
+      break;
+    }
+    if (options_.progress && progress_phase_.first()) options_.progress(static_cast<double>(k) / n_steps_);
+    planner_phase_.advance(), inner_phase_.advance(), outer_phase_.advance(), log_phase_.advance();
+    progress_phase_.advance();
+  }
+  FlightEnd end;
+  end.steps = k;
+  end.sim_time_s = k * dt_;
+  end.final_position_m = plant_.state().p;
+  end.status = status != ExitStatus::kFlying ? status : monitor_.at_end(end.final_position_m, mission_.planner_stuck);
+  return end;
+}
+
+// One step k, t = k dt: sensing -> reference -> controller -> allocation -> plant ->
+// estimators (for the next cycle) -> monitor -> log.
+ExitStatus ClosedLoop::step(long long k) {
+  const double t = k * dt_;
+  faults_.rotors.apply(t, plant_);
+  const state::RigidBodyState& truth = plant_.state();
+  const state::RigidBodyState& x = faults_.state_noise.measure(truth);  // what the sensors tell the controller
+
+  // 1. Reference, and the online mission's scans (cast from the true pose).
+  const Eigen::Vector3d a_prev = ref_.a;
+  ref_ = mission_.reference(t, planner_phase_, x.p);
+  stats_.add_reference(k, ref_, a_prev);
+  if (OnlineSensing* sensing = mission_.sensing()) sensing->sense(t, truth, faults_.lidar, result_.lidar_hits);
+
+  // 2. Controller and allocation at their rates.
+  if (inner_phase_.first()) control_cycle(x);
+
+  // 3. Plant.
+  const Eigen::Vector3d p_before = truth.p;
+  if (sc_.ideal_actuators) plant_.step_wrench(cmd_.achieved, sc_.disturbances);
+  else plant_.step(cmd_.speed_radps, sc_.disturbances);
+  const state::RigidBodyState& xn = plant_.state();
+  monitor_.track_ground_contact(plant_.in_ground_contact(), xn.p, t + dt_);
+
+  // 4. Estimators on the new measurement, with the wrench the rotors actually gave.
+  if (estimation_ && plant_.in_ground_contact()) {
+    estimation_->on_ground(xn, ctrl_);
+  } else if (estimation_ && inner_phase_.last()) {
+    estimation::WrenchEstimatorInput in;
+    faults_.state_noise.estimator_input(xn, in);
+    estimation_->update(in, sc_.ideal_actuators ? cmd_.achieved : alloc_.wrench_from_speeds(xn.rotor_speed_radps), ctrl_);
+  }
+
+  // 5. Monitor: the exit conditions, goals, tracking.
+  const ExitStatus status = monitor_.in_flight(xn);
+  if (status != ExitStatus::kFlying) return status;
+  if (monitor_.track_goal(xn.p, t + dt_)) mission_.set_goal(monitor_.current_goal());
+  stats_.add_tracking(k, (p_before - ref_.p).squaredNorm(), ctrl_.output().R_d, xn.R);
+
+  // 6. Log.
+  if (log_phase_.last()) log_row(t + dt_);
+  return ExitStatus::kFlying;
+}
+
+const control::ControllerOutput& ClosedLoop::control_cycle(const state::RigidBodyState& x) {
+  // The clock is read on one cycle in 16: enough for the mean, cheap for the loop.
+  const bool timed = (stats_.control_cycles() & 15) == 0;
+  const auto c0 = timed ? Clock::now() : Clock::time_point{};
+  const control::ControllerOutput& out = outer_phase_.first() ? ctrl_.update(x, ref_) : ctrl_.update_inner(x);
+  if (sc_.ideal_actuators) {
+    cmd_.achieved = out.wrench;
+  } else {
+    cmd_ = alloc_.allocate(out.wrench);
+    ctrl_.set_achieved_thrust(cmd_.achieved.u_T_N);  // e_p'' with the thrust the rotors give
+  }
+  if (timed) stats_.add_control_time(std::chrono::duration<double>(Clock::now() - c0).count());
+  stats_.add_control_cycle(out.wrench.u_T_N, cmd_);
+  return out;
+}
+
+void ClosedLoop::log_row(double t_next) {
+  const state::RigidBodyState& x = plant_.state();
+  LogSample s;
+  s.t_s = t_next;
+  s.x = &x;
+  s.q = Eigen::Quaterniond(x.R);
+  s.ref = &ref_;
+  s.out = &ctrl_.output();
+  if (estimation_) {
+    s.wrench = &estimation_->wrench();
+    s.mass = &estimation_->mass();
+  }
+  if (sc_.mission.kind != scenario::MissionKind::kWaypoints) {
+    s.force = &mission_.force_at(x.p, monitor_.current_goal());
+    s.clearance_m = std::isfinite(monitor_.clearance_m()) ? monitor_.clearance_m() : -1.0;
+  }
+  log_.write(s);
+}
+
+}  // namespace
+
+RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
+  const auto wall_start = Clock::now();
+  RunResult result;
+  ClosedLoop loop(sc, options, result);
+  const FlightEnd end = loop.fly();
+  result.summary = loop.summarize(end);
+  loop.map_voxels(result.map_voxels);
+  Summary& s = result.summary;
+  s.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  s.real_time_factor = s.wall_time_s > 0.0 ? s.sim_time_s / s.wall_time_s : 0.0;
+  if (options.progress) options.progress(1.0);
+  return result;
+}
+
+}  // namespace geoflight::sim
