@@ -223,17 +223,7 @@ class OfflineApfPlanner {
   template <class Source>
   bool step_escape(LocalMinimumEscapeCore& escape, double t, const Eigen::Vector3d& q, const Eigen::Vector3d& goal,
                    ApfForce& F, Source&& source) const {
-    escape.update(t, q, goal, F.attractive, F.repulsive);
-    const double L = p_.escape_params.probe_distance_m;
-    if (escape.started_this_cycle() && L > 0.0) {
-      const Eigen::Vector3d tan = LocalMinimumEscapeCore::tangent(F.repulsive);
-      auto repulsion_at = [&](const Eigen::Vector3d& x) {
-        RepulsionAccumulator acc(x, p_.apf.eta_min_m);
-        source(x, acc);
-        return acc.force().norm();
-      };
-      escape.choose_side_by_probes(repulsion_at(q + L * tan), repulsion_at(q - L * tan));
-    }
+    escape.update_probing(t, q, goal, F.attractive, F.repulsive, source, p_.apf.eta_min_m);
     if (escape.state() == EscapeState::kGaveUp) return false;
     F.total += escape.vortex(F.attractive, F.repulsive, F.min_eta_m, p_.apf.repulsive.eta0_m);
     return true;

@@ -160,6 +160,23 @@ class LocalMinimumEscapeCore {
     if (hi > 0.0 && std::abs(rep_plus - rep_minus) > 0.1 * hi) side_ = rep_plus < rep_minus ? 1 : -1;
   }
 
+  /// update(), and at a detection the side chosen by probing the repulsion of `source` at
+  /// q +- probe_distance_m t (choose_side_by_probes); both planners' cycle of the escape.
+  template <class Source>
+  void update_probing(double t_s, const Eigen::Vector3d& q, const Eigen::Vector3d& goal, const Eigen::Vector3d& f_att,
+                      const Eigen::Vector3d& f_rep, Source&& source, double eta_min_m) noexcept {
+    update(t_s, q, goal, f_att, f_rep);
+    const double L = p_.probe_distance_m;
+    if (!started_ || !(L > 0.0)) return;
+    auto repulsion_at = [&](const Eigen::Vector3d& x) {
+      RepulsionAccumulator acc(x, eta_min_m);
+      source(x, acc);
+      return acc.force().norm();
+    };
+    const Eigen::Vector3d t = tangent(f_rep);
+    choose_side_by_probes(repulsion_at(q + L * t), repulsion_at(q - L * t));
+  }
+
   bool started_this_cycle() const noexcept { return started_; }
   EscapeState state() const noexcept { return state_; }
   bool escaping() const noexcept { return state_ == EscapeState::kEscaping; }
@@ -221,12 +238,7 @@ class LocalMinimumEscape {
     if (dt_s > 0.0) t_s_ += dt_s;
     goal_ = goal;
     const ApfForce F = total_force(q, goal, apf_, *inner_);
-    core_.update(t_s_, q, goal, F.attractive, F.repulsive);
-    const double L = core_.params().probe_distance_m;
-    if (core_.started_this_cycle() && L > 0.0) {
-      const Eigen::Vector3d t = LocalMinimumEscapeCore::tangent(F.repulsive);
-      core_.choose_side_by_probes(repulsion_at(q + L * t), repulsion_at(q - L * t));
-    }
+    core_.update_probing(t_s_, q, goal, F.attractive, F.repulsive, *inner_, apf_.eta_min_m);
   }
 
   /// The source interface: the inner source's influences, then the vortex at q.
@@ -243,12 +255,6 @@ class LocalMinimumEscape {
   bool escaping() const noexcept { return core_.escaping(); }
 
  private:
-  double repulsion_at(const Eigen::Vector3d& p) const noexcept {
-    RepulsionAccumulator acc(p, apf_.eta_min_m);
-    (*inner_)(p, acc);
-    return acc.force().norm();
-  }
-
   Source* inner_;
   ApfParams apf_;
   LocalMinimumEscapeCore core_;
