@@ -20,8 +20,12 @@ include(GNUInstallDirs)
 add_library(geoflight_build_flags INTERFACE)
 target_compile_options(geoflight_build_flags INTERFACE -Wall -Wextra -Wpedantic)
 if(GEOFLIGHT_SANITIZE)
+  # -O1 -g1 after the build type's flags (the last -O and -g win): line tables are all a
+  # sanitizer's stack trace needs, and against RelWithDebInfo's -O2 -g this halves the
+  # sanitizer tree's compile time (test_controller.cpp 76 s -> 32 s, obstacle_world.cpp
+  # 32 s -> 16 s, measured 2026-12-17 on the 2-vCPU EPYC VM); -O1 is what ASan recommends.
   target_compile_options(geoflight_build_flags INTERFACE
-    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    -O1 -g1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(geoflight_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
