@@ -1,14 +1,17 @@
 // Timing of the flight loop's step calls on one core: controller (outer + inner +
-// allocation), one RK4 plant step, one full 1 kHz closed-loop step, and the latency
-// distribution of 1e6 loop steps (p50, p99, p99.9, max in ns).
+// allocation) on one fixed state and on a ring of varied ones, one RK4 plant step, one full
+// 1 kHz closed-loop step, and the latency distributions of 1e6 ring controller steps and of
+// 1e6 loop steps (p50, p99, p99.9, max in ns).
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <random>
 #include <vector>
 
 #include "geoflight/control/geometric_controller.hpp"
+#include "geoflight/math/so3.hpp"
 #include "geoflight/model/allocation.hpp"
 #include "geoflight/sim/quadrotor_sim.hpp"
 #include "geoflight/trajectory/min_jerk.hpp"
@@ -36,8 +39,90 @@ struct Fixture {
     plant.step(alloc.allocate(out.wrench).speed_radps);
   }
 };
+
+// A ring of states and references that differ in every field the controller reads: position
+// and velocity errors of metres and m/s, tilts up to 35 degrees at any heading, body rates,
+// and references with acceleration, jerk, snap, yaw rate and yaw acceleration. Stepping
+// through it, nothing the controller caches (the heading's sin/cos, the last R_d) is reused
+// from one cycle to the next, as in flight. 1024 cases (320 KiB) stay in L2.
+struct RingCase {
+  state::RigidBodyState x;
+  state::FlatReference ref;
+};
+
+std::vector<RingCase> controller_ring() {
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto vec = [&](double scale) { return Eigen::Vector3d(scale * u(rng), scale * u(rng), scale * u(rng)); };
+  std::vector<RingCase> ring(1024);
+  for (RingCase& c : ring) {
+    c.ref.p = vec(20.0);
+    c.ref.v = vec(3.0);
+    c.ref.a = vec(3.0);
+    c.ref.j = vec(5.0);
+    c.ref.s = vec(10.0);
+    c.ref.yaw = math::kPi * u(rng);
+    c.ref.yaw_rate = u(rng);
+    c.ref.yaw_acc = 2.0 * u(rng);
+    c.x.p = c.ref.p + vec(3.0);
+    c.x.v = c.ref.v + vec(2.0);
+    const Eigen::Vector3d tilt(0.6 * u(rng), 0.6 * u(rng), 0.0);
+    c.x.R = math::rotation_from_euler(tilt.x(), tilt.y(), math::kPi * u(rng));
+    c.x.omega = vec(2.0);
+    c.x.rotor_speed_radps.setConstant(660.0);
+  }
+  return ring;
+}
 }  // namespace
 
+// The controller step on the ring above: what a flight pays per cycle.
+static void BM_ControllerStepRing(benchmark::State& state) {
+  Fixture f;
+  const std::vector<RingCase> ring = controller_ring();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const RingCase& c = ring[i];
+    i = (i + 1) & (ring.size() - 1);
+    const control::ControllerOutput& out = f.ctrl.update(c.x, c.ref);
+    const model::AllocationResult r = f.alloc.allocate(out.wrench);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_ControllerStepRing);
+
+// Each of 1e6 ring steps timed alone with steady_clock. clock_ns is the median of an empty
+// timed interval, the clock's own share of every sample (not subtracted).
+static void BM_ControllerStepRingLatency(benchmark::State& state) {
+  for (auto _ : state) {
+    Fixture f;
+    const std::vector<RingCase> ring = controller_ring();
+    constexpr int n = 1000000;
+    std::vector<double> ns(n), empty(100000);
+    for (double& e : empty) {
+      const auto t0 = std::chrono::steady_clock::now();
+      e = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    }
+    for (int k = 0; k < n; ++k) {
+      const RingCase& c = ring[static_cast<std::size_t>(k) & (ring.size() - 1)];
+      const auto t0 = std::chrono::steady_clock::now();
+      const control::ControllerOutput& out = f.ctrl.update(c.x, c.ref);
+      const model::AllocationResult r = f.alloc.allocate(out.wrench);
+      benchmark::DoNotOptimize(r);
+      ns[k] = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    }
+    std::sort(ns.begin(), ns.end());
+    std::sort(empty.begin(), empty.end());
+    state.counters["p50_ns"] = ns[n / 2];
+    state.counters["p99_ns"] = ns[static_cast<std::size_t>(0.99 * n)];
+    state.counters["p99.9_ns"] = ns[static_cast<std::size_t>(0.999 * n)];
+    state.counters["max_ns"] = ns.back();
+    state.counters["clock_ns"] = empty[empty.size() / 2];
+  }
+}
+BENCHMARK(BM_ControllerStepRingLatency)->Iterations(1)->Repetitions(1)->Unit(benchmark::kMillisecond);
+
+// The step on one fixed state (a flight at 3 s): kept for comparison with earlier
+// measurements; the cached heading makes it flattering (issue 17).
 static void BM_ControllerStep(benchmark::State& state) {
   Fixture f;
   for (int i = 0; i < 3000; ++i) f.loop_step();  // a state in flight, not at rest
