@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 
 #include "geoflight/math/finite.hpp"
 #include "geoflight/model/quadrotor.hpp"
@@ -35,8 +36,26 @@ struct AllocationResult {
 
 class Allocator {
  public:
-  explicit Allocator(const QuadrotorParams& p) {
-    p.validate();
+  /// Empty when `p` can be allocated for: p.check(), and every rotor carries a share of a
+  /// pure thrust demand.
+  static ParamError check(const QuadrotorParams& p) noexcept {
+    if (const ParamError e = p.check()) return e;
+    if (!(allocation_matrix(p).inverse().col(3).array() > 0.0).all())
+      return {"vehicle", "rotors", "must each carry a share of a pure thrust demand"};
+    return {};
+  }
+  /// No-throw construction: empty, with `error` set, when check(p) fails.
+  static std::optional<Allocator> create(const QuadrotorParams& p, ParamError& error) noexcept {
+    error = check(p);
+    if (error) return std::nullopt;
+    return Allocator(unchecked, p);
+  }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  /// Throws std::invalid_argument when check(p) fails.
+  explicit Allocator(const QuadrotorParams& p) : Allocator(throw_if_error(check(p)), p) {}
+#endif
+  /// `p` must pass check(p).
+  Allocator(Unchecked, const QuadrotorParams& p) noexcept {
     A_ = allocation_matrix(p);
     const Eigen::Matrix4d A_inv = A_.inverse();  // columns tau_x, tau_y, tau_z, u_T
     inverse_ << A_inv.col(3), A_inv.leftCols<3>();
@@ -51,9 +70,7 @@ class Allocator {
     w2_ok_lo_ = w2_min_ - tol;
     w2_ok_hi_ = w2_max_ + tol;
     at_limit_ = 2.0 * tol;  // headroom within [w2_min + tol, w2_max - tol]
-    per_newton_ = inverse_.col(0);
-    if (!(per_newton_.array() > 0.0).all())
-      throw std::invalid_argument("vehicle: every rotor must carry a share of a pure thrust demand");
+    per_newton_ = inverse_.col(0);  // all > 0 (check)
     // Thrust range reachable with zero torque: every rotor's w^2 = u_T * per_newton_ in range.
     thrust_min_N_ = 0.0;
     thrust_max_N_ = INFINITY;

@@ -1,7 +1,7 @@
 #pragma once
 // What a reference may ask of the vehicle: the bounds the planners keep their references
 // within so that the controller has authority left for feedback. Derived once from the
-// vehicle's rotors (set-up time, may throw); plain numbers afterwards.
+// vehicle's rotors (set-up time); plain numbers afterwards.
 //
 //  - thrust: the feed-forward thrust m |g e3 - a_d| stays below thrust_fraction of the
 //    rotors' total thrust T_max;
@@ -19,7 +19,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+#include <optional>
 
 #include "geoflight/model/quadrotor.hpp"
 
@@ -37,17 +37,20 @@ struct FlightEnvelopeParams {
   double max_jerk_mps3 = 0;          ///< > 0: given; 0: derived
   double max_snap_mps4 = 0;          ///< > 0: given; 0: derived
 
-  void validate() const {
-    if (!(thrust_fraction > 0.0 && thrust_fraction <= 1.0))
-      throw std::invalid_argument("flight envelope: thrust_fraction must be in (0, 1]");
-    if (!(torque_fraction > 0.0 && torque_fraction <= 1.0))
-      throw std::invalid_argument("flight envelope: torque_fraction must be in (0, 1]");
-    if (!(max_tilt_rad > 0.0 && max_tilt_rad < 0.5 * math::kPi))
-      throw std::invalid_argument("flight envelope: max_tilt_rad must be in (0, pi/2)");
-    for (double b : {max_acceleration_mps2, max_jerk_mps3, max_snap_mps4})
-      if (!(b >= 0.0) || std::isnan(b))
-        throw std::invalid_argument("flight envelope: derivative bounds must be >= 0 (0: from the vehicle)");
+  ParamError check() const noexcept {
+    auto fail = [](const char* field, const char* message) { return ParamError{"flight envelope", field, message}; };
+    if (!(thrust_fraction > 0.0 && thrust_fraction <= 1.0)) return fail("thrust_fraction", "must be in (0, 1]");
+    if (!(torque_fraction > 0.0 && torque_fraction <= 1.0)) return fail("torque_fraction", "must be in (0, 1]");
+    if (!(max_tilt_rad > 0.0 && max_tilt_rad < 0.5 * math::kPi)) return fail("max_tilt_rad", "must be in (0, pi/2)");
+    const char* derivative = "must be >= 0 (0: from the vehicle)";
+    if (!(max_acceleration_mps2 >= 0.0)) return fail("max_acceleration_mps2", derivative);  // false for NaN
+    if (!(max_jerk_mps3 >= 0.0)) return fail("max_jerk_mps3", derivative);
+    if (!(max_snap_mps4 >= 0.0)) return fail("max_snap_mps4", derivative);
+    return {};
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 };
 
 /// The bounds themselves, SI units; +inf where nothing limits.
@@ -74,9 +77,13 @@ struct FlightEnvelope {
 };
 
 /// The envelope of `vehicle` (what the controller believes: nominal mass, inertia, rotors).
-inline FlightEnvelope flight_envelope(const QuadrotorParams& vehicle, const FlightEnvelopeParams& p) {
-  vehicle.validate();
-  p.validate();
+/// Empty, with `error` set, for an invalid vehicle or `p`, or rotors that leave no roll/pitch
+/// torque at hover thrust.
+inline std::optional<FlightEnvelope> flight_envelope(const QuadrotorParams& vehicle, const FlightEnvelopeParams& p,
+                                                     ParamError& error) noexcept {
+  error = vehicle.check();
+  if (!error) error = p.check();
+  if (error) return std::nullopt;
   FlightEnvelope e;
   e.mass_kg = vehicle.mass_kg;
   e.gravity_mps2 = vehicle.gravity_mps2;
@@ -114,9 +121,21 @@ inline FlightEnvelope flight_envelope(const QuadrotorParams& vehicle, const Flig
   const double s_derived = e.max_angular_acceleration_radps2 * a_T_min;
   e.max_snap_mps4 = p.max_snap_mps4 > 0.0 ? p.max_snap_mps4 : s_derived;
   e.max_jerk_mps3 = p.max_jerk_mps3 > 0.0 ? p.max_jerk_mps3 : std::sqrt(e.max_snap_mps4 * e.max_acceleration_mps2);
-  if (!(e.max_snap_mps4 > 0.0 && std::isfinite(e.max_snap_mps4)))
-    throw std::invalid_argument("flight envelope: the rotors leave no roll/pitch torque at hover thrust");
+  if (!(e.max_snap_mps4 > 0.0 && std::isfinite(e.max_snap_mps4))) {
+    error = {"flight envelope", "rotors", "leave no roll/pitch torque at hover thrust"};
+    return std::nullopt;
+  }
   return e;
 }
+
+#if GEOFLIGHT_HAS_EXCEPTIONS
+/// As above; throws std::invalid_argument instead.
+inline FlightEnvelope flight_envelope(const QuadrotorParams& vehicle, const FlightEnvelopeParams& p) {
+  ParamError error;
+  const std::optional<FlightEnvelope> e = flight_envelope(vehicle, p, error);
+  throw_if_error(error);
+  return *e;
+}
+#endif
 
 }  // namespace geoflight::model

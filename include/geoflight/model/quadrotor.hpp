@@ -5,9 +5,8 @@
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
-#include <stdexcept>
-#include <string>
 
+#include "geoflight/core/param_error.hpp"
 #include "geoflight/math/constants.hpp"
 
 namespace geoflight::model {
@@ -41,8 +40,12 @@ struct QuadrotorParams {
   double gravity_mps2 = 9.81;
   std::array<Rotor, kRotors> rotors{};
 
+  /// The first offending field (where "vehicle"), or none.
+  ParamError check() const noexcept;
+#if GEOFLIGHT_HAS_EXCEPTIONS
   /// Throws std::invalid_argument naming the first offending field.
-  void validate() const;
+  void validate() const { throw_if_error(check()); }
+#endif
 };
 
 /// The ArDrone of the paper (REFERENCE.md section 1): X layout. RotorS gives the rotor angles
@@ -86,31 +89,53 @@ inline Eigen::Matrix4d allocation_matrix(const QuadrotorParams& p) noexcept {
   return A;
 }
 
-inline void QuadrotorParams::validate() const {
-  auto fail = [](const std::string& what) { throw std::invalid_argument("vehicle: " + what); };
-  if (!(std::isfinite(mass_kg) && mass_kg > 0.0)) fail("mass_kg must be a positive number");
-  if (!(std::isfinite(gravity_mps2) && gravity_mps2 > 0.0)) fail("gravity_mps2 must be positive");
+namespace detail {
+// The rotor fields as static text, one literal per rotor index.
+static_assert(kRotors == 4, "rotor_field lists one name per rotor");
+#define GEOFLIGHT_ROTOR_FIELD(name) \
+  { "rotors[0]." name, "rotors[1]." name, "rotors[2]." name, "rotors[3]." name }
+struct RotorFields {
+  const char* angle_rad[kRotors] = GEOFLIGHT_ROTOR_FIELD("angle_rad");
+  const char* arm_length_m[kRotors] = GEOFLIGHT_ROTOR_FIELD("arm_length_m");
+  const char* spin_direction[kRotors] = GEOFLIGHT_ROTOR_FIELD("spin_direction");
+  const char* c_T[kRotors] = GEOFLIGHT_ROTOR_FIELD("c_T");
+  const char* c_Q_over_c_T_m[kRotors] = GEOFLIGHT_ROTOR_FIELD("c_Q_over_c_T_m");
+  const char* speed_min_radps[kRotors] = GEOFLIGHT_ROTOR_FIELD("speed_min_radps");
+  const char* speed_max_radps[kRotors] = GEOFLIGHT_ROTOR_FIELD("speed_max_radps");
+  const char* spin_up_time_constant_s[kRotors] = GEOFLIGHT_ROTOR_FIELD("spin_up_time_constant_s");
+  const char* spin_down_time_constant_s[kRotors] = GEOFLIGHT_ROTOR_FIELD("spin_down_time_constant_s");
+};
+#undef GEOFLIGHT_ROTOR_FIELD
+}  // namespace detail
+
+inline ParamError QuadrotorParams::check() const noexcept {
+  auto fail = [](const char* field, const char* message) { return ParamError{"vehicle", field, message}; };
+  if (!(std::isfinite(mass_kg) && mass_kg > 0.0)) return fail("mass_kg", "must be a positive number");
+  if (!(std::isfinite(gravity_mps2) && gravity_mps2 > 0.0)) return fail("gravity_mps2", "must be positive");
   if (!inertia_kgm2.allFinite() || !inertia_kgm2.isApprox(inertia_kgm2.transpose(), 1e-12))
-    fail("inertia_kgm2 must be a finite symmetric matrix");
+    return fail("inertia_kgm2", "must be a finite symmetric matrix");
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(inertia_kgm2, Eigen::EigenvaluesOnly);
-  if (!(es.eigenvalues().minCoeff() > 0.0)) fail("inertia_kgm2 must be positive definite");
+  if (!(es.eigenvalues().minCoeff() > 0.0)) return fail("inertia_kgm2", "must be positive definite");
+  const detail::RotorFields n;
   for (int i = 0; i < kRotors; ++i) {
     const Rotor& r = rotors[i];
-    const std::string n = "rotors[" + std::to_string(i) + "].";
-    if (!std::isfinite(r.angle_rad)) fail(n + "angle_rad must be finite");
-    if (!(r.arm_length_m > 0.0 && std::isfinite(r.arm_length_m))) fail(n + "arm_length_m must be positive");
-    if (r.spin_direction != 1 && r.spin_direction != -1) fail(n + "spin_direction must be +1 or -1");
-    if (!(r.c_T > 0.0 && std::isfinite(r.c_T))) fail(n + "c_T must be positive");
-    if (!(r.c_Q_over_c_T_m > 0.0 && std::isfinite(r.c_Q_over_c_T_m))) fail(n + "c_Q_over_c_T_m must be positive");
-    if (!(r.speed_min_radps >= 0.0 && r.speed_max_radps > r.speed_min_radps && std::isfinite(r.speed_max_radps)))
-      fail(n + "speeds must satisfy 0 <= speed_min_radps < speed_max_radps");
-    if (!(r.spin_up_time_constant_s >= 0.0 && r.spin_down_time_constant_s >= 0.0 &&
-          std::isfinite(r.spin_up_time_constant_s) && std::isfinite(r.spin_down_time_constant_s)))
-      fail(n + "motor time constants must be >= 0");
+    if (!std::isfinite(r.angle_rad)) return fail(n.angle_rad[i], "must be finite");
+    if (!(r.arm_length_m > 0.0 && std::isfinite(r.arm_length_m))) return fail(n.arm_length_m[i], "must be positive");
+    if (r.spin_direction != 1 && r.spin_direction != -1) return fail(n.spin_direction[i], "must be +1 or -1");
+    if (!(r.c_T > 0.0 && std::isfinite(r.c_T))) return fail(n.c_T[i], "must be positive");
+    if (!(r.c_Q_over_c_T_m > 0.0 && std::isfinite(r.c_Q_over_c_T_m))) return fail(n.c_Q_over_c_T_m[i], "must be positive");
+    if (!(r.speed_min_radps >= 0.0)) return fail(n.speed_min_radps[i], "must be >= 0");
+    if (!(r.speed_max_radps > r.speed_min_radps && std::isfinite(r.speed_max_radps)))
+      return fail(n.speed_max_radps[i], "must be finite and above speed_min_radps");
+    if (!(r.spin_up_time_constant_s >= 0.0 && std::isfinite(r.spin_up_time_constant_s)))
+      return fail(n.spin_up_time_constant_s[i], "must be finite and >= 0");
+    if (!(r.spin_down_time_constant_s >= 0.0 && std::isfinite(r.spin_down_time_constant_s)))
+      return fail(n.spin_down_time_constant_s[i], "must be finite and >= 0");
   }
   const Eigen::Matrix4d A = allocation_matrix(*this);
   if (std::abs(A.determinant()) < 1e-30 * std::pow(A.norm(), 4))
-    fail("the rotor layout gives a singular allocation matrix (eq. 4)");
+    return fail("rotors", "must not give a singular allocation matrix (eq. 4)");
+  return {};
 }
 
 }  // namespace geoflight::model
