@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+#include <optional>
 
 #include "geoflight/control/controller_status.hpp"
 #include "geoflight/control/desired_attitude.hpp"
@@ -56,21 +56,28 @@ struct ControllerParams {
   /// (the largest torque about that axis any rotor setting gives); +infinity means no clamp.
   Eigen::Vector3d torque_max_Nm = Eigen::Vector3d::Zero();
 
-  void validate() const {
+  ParamError check() const noexcept {
+    auto fail = [](const char* field, const char* message) { return ParamError{"controller", field, message}; };
     auto positive = [](const Eigen::Vector3d& k) { return k.allFinite() && (k.array() > 0.0).all(); };
-    if (!positive(gains.K_p) || !positive(gains.K_v) || !positive(gains.K_R) || !positive(gains.K_omega))
-      throw std::invalid_argument("controller: gains K_p, K_v, K_R, K_omega must be positive and finite");
-    if (!(outer_rate_hz > 0.0 && inner_rate_hz > 0.0 && std::isfinite(outer_rate_hz) && std::isfinite(inner_rate_hz)))
-      throw std::invalid_argument("controller: loop rates must be positive");
-    if (!(max_approach_speed_mps > 0.0 && max_velocity_error_mps > 0.0))
-      throw std::invalid_argument("controller: error saturations must be positive");
-    if (!(max_tilt_rad > 0.0 && max_tilt_rad < 0.5 * math::kPi))
-      throw std::invalid_argument("controller: max_tilt_rad must be in (0, pi/2)");
-    if (!(thrust_min_N >= 0.0 && std::isfinite(thrust_min_N) && thrust_max_N >= 0.0))
-      throw std::invalid_argument("controller: thrust_min_N must be finite and >= 0, thrust_max_N >= 0 (+inf allowed)");
+    const char* gain = "must be positive and finite";
+    if (!positive(gains.K_p)) return fail("gains.K_p", gain);
+    if (!positive(gains.K_v)) return fail("gains.K_v", gain);
+    if (!positive(gains.K_R)) return fail("gains.K_R", gain);
+    if (!positive(gains.K_omega)) return fail("gains.K_omega", gain);
+    if (!(outer_rate_hz > 0.0 && std::isfinite(outer_rate_hz))) return fail("outer_rate_hz", "must be positive");
+    if (!(inner_rate_hz > 0.0 && std::isfinite(inner_rate_hz))) return fail("inner_rate_hz", "must be positive");
+    if (!(max_approach_speed_mps > 0.0)) return fail("max_approach_speed_mps", "must be positive");
+    if (!(max_velocity_error_mps > 0.0)) return fail("max_velocity_error_mps", "must be positive");
+    if (!(max_tilt_rad > 0.0 && max_tilt_rad < 0.5 * math::kPi)) return fail("max_tilt_rad", "must be in (0, pi/2)");
+    if (!(thrust_min_N >= 0.0 && std::isfinite(thrust_min_N))) return fail("thrust_min_N", "must be finite and >= 0");
+    if (!(thrust_max_N >= 0.0)) return fail("thrust_max_N", "must be >= 0 (+inf allowed)");
     if (!(torque_max_Nm.array() >= 0.0).all())  // false for a NaN
-      throw std::invalid_argument("controller: torque_max_Nm entries must be >= 0 (0 = from the rotors, +inf = no clamp)");
+      return fail("torque_max_Nm", "entries must be >= 0 (0 = from the rotors, +inf = no clamp)");
+    return {};
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 };
 
 /// What one cycle computed, for logging and for the estimator.
@@ -89,39 +96,42 @@ struct ControllerOutput {
 
 class GeometricController {
  public:
+  /// Empty when the controller can be built: nominal.check(), params.check(), and the limits
+  /// filled from the rotors leave a thrust range and torque about every axis.
+  static ParamError check(const model::QuadrotorParams& nominal, const ControllerParams& params) noexcept {
+    if (const ParamError e = nominal.check()) return e;
+    if (const ParamError e = params.check()) return e;
+    const ControllerParams p = with_rotor_limits(nominal, params);
+    if (!(p.thrust_max_N > p.thrust_min_N)) return {"controller", "thrust_max_N", "must exceed thrust_min_N"};
+    if (!(p.torque_max_Nm.array() > 0.0).all())
+      return {"controller", "torque_max_Nm", "must be set: the rotors give no torque about one axis"};
+    return {};
+  }
+  /// No-throw construction: empty, with `error` set, when check(nominal, params) fails.
+  static std::optional<GeometricController> create(const model::QuadrotorParams& nominal,
+                                                   const ControllerParams& params, ParamError& error) noexcept {
+    error = check(nominal, params);
+    if (error) return std::nullopt;
+    return GeometricController(unchecked, nominal, params);
+  }
+#if GEOFLIGHT_HAS_EXCEPTIONS
   /// `nominal` is what the controller believes about the vehicle (mass, inertia, gravity).
+  /// Throws std::invalid_argument when check(nominal, params) fails.
   GeometricController(const model::QuadrotorParams& nominal, const ControllerParams& params)
-      : params_(params) {
-    nominal.validate();
-    params_.validate();
+      : GeometricController(throw_if_error(check(nominal, params)), nominal, params) {}
+#endif
+  /// The arguments must pass check(nominal, params).
+  GeometricController(Unchecked, const model::QuadrotorParams& nominal, const ControllerParams& params) noexcept
+      : params_(with_rotor_limits(nominal, params)) {
     m_ = nominal.mass_kg;
     inv_m_ = 1.0 / m_;
     g_ = nominal.gravity_mps2;
     J_ = model::Inertia(nominal.inertia_kgm2);
-    double t_max = 0.0, t_min = 0.0;
-    for (const auto& r : nominal.rotors) {
-      t_max += r.c_T * r.speed_max_radps * r.speed_max_radps;
-      t_min += r.c_T * r.speed_min_radps * r.speed_min_radps;
-    }
-    if (params_.thrust_max_N == 0.0) params_.thrust_max_N = t_max;
-    if (params_.thrust_min_N == 0.0) params_.thrust_min_N = t_min;
-    if (!(params_.thrust_max_N > params_.thrust_min_N))
-      throw std::invalid_argument("controller: thrust_max_N must exceed thrust_min_N");
     last_.wrench.u_T_N = std::clamp(m_ * g_, params_.thrust_min_N, params_.thrust_max_N);
     achieved_u_T_ = last_.wrench.u_T_N;
     tan_max_tilt_ = std::tan(params_.max_tilt_rad);
     sin_max_tilt_ = std::sin(params_.max_tilt_rad);
     kp_over_kv_ = params_.gains.K_p.cwiseQuotient(params_.gains.K_v);
-    const Eigen::Matrix4d A = model::allocation_matrix(nominal);
-    for (int k = 0; k < 3; ++k) {
-      if (params_.torque_max_Nm(k) == 0.0) {
-        for (int i = 0; i < model::kRotors; ++i)
-          params_.torque_max_Nm(k) +=
-              std::abs(A(k, i)) * nominal.rotors[i].speed_max_radps * nominal.rotors[i].speed_max_radps;
-      }
-      if (!(params_.torque_max_Nm(k) > 0.0))
-        throw std::invalid_argument("controller: the rotors give no torque about one axis; set torque_max_Nm");
-    }
     tau_max_ = params_.torque_max_Nm;
     if (params_.max_approach_accel_mps2 == 0.0) {
       const double T = params_.thrust_max_N, W = m_ * g_;
@@ -194,6 +204,26 @@ class GeometricController {
   const ControllerParams& params() const noexcept { return params_; }
 
  private:
+  /// `params` with its 0 thrust and torque limits filled from the rotors.
+  static ControllerParams with_rotor_limits(const model::QuadrotorParams& nominal, ControllerParams params) noexcept {
+    double t_max = 0.0, t_min = 0.0;
+    for (const auto& r : nominal.rotors) {
+      t_max += r.c_T * r.speed_max_radps * r.speed_max_radps;
+      t_min += r.c_T * r.speed_min_radps * r.speed_min_radps;
+    }
+    if (params.thrust_max_N == 0.0) params.thrust_max_N = t_max;
+    if (params.thrust_min_N == 0.0) params.thrust_min_N = t_min;
+    const Eigen::Matrix4d A = model::allocation_matrix(nominal);
+    for (int k = 0; k < 3; ++k) {
+      if (params.torque_max_Nm(k) == 0.0) {
+        for (int i = 0; i < model::kRotors; ++i)
+          params.torque_max_Nm(k) +=
+              std::abs(A(k, i)) * nominal.rotors[i].speed_max_radps * nominal.rotors[i].speed_max_radps;
+      }
+    }
+    return params;
+  }
+
   void outer(const state::RigidBodyState& x, const state::FlatReference& ref_in, bool state_valid) noexcept {
     outer_status_ = kStatusOk;
     if (!state_valid) {

@@ -16,8 +16,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
-#include <string>
+#include <optional>
+
+#include "geoflight/core/param_error.hpp"
 
 namespace geoflight::estimation {
 
@@ -27,29 +28,34 @@ struct MassEstimatorParams {
   double window_s = 1.0;         ///< settling window length (s)
   double tolerance_kg = 1e-3;    ///< max spread of eq. (27) within a window to call it settled
 
-  std::string validation_error() const {
-    if (!(std::isfinite(nominal_mass_kg) && nominal_mass_kg > 0.0)) {
-      return "nominal_mass_kg must be finite and > 0";
-    }
-    if (!(std::isfinite(gravity_mps2) && gravity_mps2 > 0.0)) {
-      return "gravity_mps2 must be finite and > 0";
-    }
-    if (!(std::isfinite(window_s) && window_s > 0.0)) return "window_s must be finite and > 0";
-    if (!(std::isfinite(tolerance_kg) && tolerance_kg > 0.0)) {
-      return "tolerance_kg must be finite and > 0";
-    }
+  ParamError check() const noexcept {
+    auto fail = [](const char* field, const char* message) { return ParamError{"MassEstimatorParams", field, message}; };
+    if (!(std::isfinite(nominal_mass_kg) && nominal_mass_kg > 0.0)) return fail("nominal_mass_kg", "must be finite and > 0");
+    if (!(std::isfinite(gravity_mps2) && gravity_mps2 > 0.0)) return fail("gravity_mps2", "must be finite and > 0");
+    if (!(std::isfinite(window_s) && window_s > 0.0)) return fail("window_s", "must be finite and > 0");
+    if (!(std::isfinite(tolerance_kg) && tolerance_kg > 0.0)) return fail("tolerance_kg", "must be finite and > 0");
     return {};
   }
-  bool valid() const { return validation_error().empty(); }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 };
 
 class MassEstimator {
  public:
-  explicit MassEstimator(const MassEstimatorParams& params) : p_(params) {
-    const std::string error = params.validation_error();
-    if (!error.empty()) throw std::invalid_argument("MassEstimatorParams: " + error);
-    reset();
+  static ParamError check(const MassEstimatorParams& params) noexcept { return params.check(); }
+  /// No-throw construction: empty, with `error` set, when check(params) fails.
+  static std::optional<MassEstimator> create(const MassEstimatorParams& params, ParamError& error) noexcept {
+    error = check(params);
+    if (error) return std::nullopt;
+    return MassEstimator(unchecked, params);
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  /// Throws std::invalid_argument when check(params) fails.
+  explicit MassEstimator(const MassEstimatorParams& params) : MassEstimator(throw_if_error(check(params)), params) {}
+#endif
+  /// `params` must pass check(params).
+  MassEstimator(Unchecked, const MassEstimatorParams& params) noexcept : p_(params) { reset(); }
 
   void reset() noexcept {
     raw_kg_ = p_.nominal_mass_kg;

@@ -20,8 +20,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <stdexcept>
-#include <string>
+#include <optional>
 
 #include "geoflight/estimation/butterworth.hpp"
 
@@ -29,7 +28,7 @@ namespace geoflight::estimation {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
-/// Configuration, validated once by the estimator's constructor.
+/// Configuration, checked once when the estimator is built.
 struct WrenchEstimatorParams {
   double mass_kg = 0.0;                                    ///< nominal m (kg)
   Eigen::Matrix3d inertia_kgm2 = Eigen::Matrix3d::Zero();  ///< I_b, body frame (kg m^2)
@@ -43,48 +42,44 @@ struct WrenchEstimatorParams {
   /// Optional sample time (s) to discretise for at construction; 0 = on the first step.
   double nominal_dt_s = 0.0;
 
-  /// Empty when valid, otherwise what is wrong.
-  std::string validation_error() const {
-    if (!(std::isfinite(mass_kg) && mass_kg > 0.0)) return "mass_kg must be finite and > 0";
-    if (!inertia_kgm2.allFinite()) return "inertia_kgm2 must be finite";
+  /// Empty when valid, otherwise the first offending field (where "WrenchEstimatorParams").
+  ParamError check() const noexcept {
+    auto fail = [](const char* field, const char* message) { return ParamError{"WrenchEstimatorParams", field, message}; };
+    if (!(std::isfinite(mass_kg) && mass_kg > 0.0)) return fail("mass_kg", "must be finite and > 0");
+    if (!inertia_kgm2.allFinite()) return fail("inertia_kgm2", "must be finite");
     if ((inertia_kgm2 - inertia_kgm2.transpose()).norm() > 1e-9 * inertia_kgm2.norm()) {
-      return "inertia_kgm2 must be symmetric";
+      return fail("inertia_kgm2", "must be symmetric");
     }
     if (Eigen::LLT<Eigen::Matrix3d>(inertia_kgm2).info() != Eigen::Success) {
-      return "inertia_kgm2 must be positive definite";
+      return fail("inertia_kgm2", "must be positive definite");
     }
-    if (!(std::isfinite(gravity_mps2) && gravity_mps2 > 0.0)) {
-      return "gravity_mps2 must be finite and > 0";
-    }
-    if (order < 1 || order > kMaxEstimatorOrder) {
-      return "order must be in [1, " + std::to_string(kMaxEstimatorOrder) + "]";
-    }
-    if (!(std::isfinite(nominal_dt_s) && nominal_dt_s >= 0.0)) {
-      return "nominal_dt_s must be finite and >= 0";
-    }
-    if (!std::isfinite(cutoff_radps) || cutoff_radps < 0.0) {
-      return "cutoff_radps must be finite and >= 0";
-    }
+    if (!(std::isfinite(gravity_mps2) && gravity_mps2 > 0.0)) return fail("gravity_mps2", "must be finite and > 0");
+    static_assert(kMaxEstimatorOrder == 8, "the order message spells out kMaxEstimatorOrder");
+    if (order < 1 || order > kMaxEstimatorOrder) return fail("order", "must be in [1, 8]");
+    if (!(std::isfinite(nominal_dt_s) && nominal_dt_s >= 0.0)) return fail("nominal_dt_s", "must be finite and >= 0");
+    if (!std::isfinite(cutoff_radps) || cutoff_radps < 0.0) return fail("cutoff_radps", "must be finite and >= 0");
     bool any_gain = false;
     for (int i = 0; i < kMaxEstimatorOrder; ++i) any_gain = any_gain || gains[i] != 0.0;
     if (cutoff_radps > 0.0) {
-      if (any_gain) return "give either cutoff_radps or gains, not both";
+      if (any_gain) return fail("gains", "must be zero when cutoff_radps is given (give either, not both)");
       return {};
     }
     for (int i = 0; i < order; ++i) {
       if (!(std::isfinite(gains[i]) && gains[i] > 0.0)) {
-        return "gains K_1..K_r must be finite and > 0 (or set cutoff_radps)";
+        return fail("gains", "K_1..K_r must be finite and > 0 (or set cutoff_radps)");
       }
     }
     for (int i = order; i < kMaxEstimatorOrder; ++i) {
-      if (gains[i] != 0.0) return "gains beyond K_r must be zero";
+      if (gains[i] != 0.0) return fail("gains", "beyond K_r must be zero");
     }
-    if (!is_hurwitz(order, coefficients_from_gains(order, gains))) {
-      return "gains give an unstable estimator (eq. 26 denominator not Hurwitz)";
+    if (!is_hurwitz(order, detail::coefficients_from_gains(order, gains))) {
+      return fail("gains", "give an unstable estimator (eq. 26 denominator not Hurwitz)");
     }
     return {};
   }
-  bool valid() const { return validation_error().empty(); }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 };
 
 /// One sample: the measured state at the end of the step and the command applied over it.
@@ -124,11 +119,30 @@ Eigen::Matrix<double, N, N> expm(const Eigen::Matrix<double, N, N>& M) noexcept 
 
 class WrenchEstimator {
  public:
-  explicit WrenchEstimator(const WrenchEstimatorParams& params) : p_(params) {
-    const std::string error = params.validation_error();
-    if (!error.empty()) throw std::invalid_argument("WrenchEstimatorParams: " + error);
+  /// Empty when `params` pass their check() and, with a cut-off, give Butterworth gains.
+  static ParamError check(const WrenchEstimatorParams& params) noexcept {
+    if (const ParamError e = params.check()) return e;
+    ParamError error;
+    if (params.cutoff_radps > 0.0) butterworth_gains(params.order, params.cutoff_radps, error);
+    return error;
+  }
+  /// No-throw construction: empty, with `error` set, when check(params) fails.
+  static std::optional<WrenchEstimator> create(const WrenchEstimatorParams& params, ParamError& error) noexcept {
+    error = check(params);
+    if (error) return std::nullopt;
+    return WrenchEstimator(unchecked, params);
+  }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  /// Throws std::invalid_argument when check(params) fails.
+  explicit WrenchEstimator(const WrenchEstimatorParams& params)
+      : WrenchEstimator(throw_if_error(check(params)), params) {}
+#endif
+  /// `params` must pass check(params).
+  WrenchEstimator(Unchecked, const WrenchEstimatorParams& params) noexcept : p_(params) {
     r_ = params.order;
-    K_ = params.cutoff_radps > 0.0 ? butterworth_gains(r_, params.cutoff_radps) : params.gains;
+    K_ = params.cutoff_radps > 0.0
+             ? detail::gains_from_coefficients(r_, detail::butterworth_coefficients(r_, params.cutoff_radps))
+             : params.gains;
     // Continuous chain x' = A x + B w_e, x = [gamma_1 .. gamma_r] (one column per channel):
     //   gamma_1' = K_1 (w_e - gamma_r),  gamma_i' = K_i (gamma_{i-1} - gamma_r).
     A_.setZero();
