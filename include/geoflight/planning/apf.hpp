@@ -7,10 +7,11 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
+#include <optional>
 #include <utility>
 #include <vector>
 
+#include "geoflight/core/param_error.hpp"
 #include "geoflight/math/constants.hpp"
 
 namespace geoflight::planning {
@@ -20,11 +21,15 @@ struct AttractiveParams {
   double k_a = 0.8;
   double switch_distance_m = 1.0;  ///< |e| where eq. (18) switches; the paper uses 1 m
 
-  void validate() const {
-    if (!(k_a > 0.0) || !std::isfinite(k_a)) throw std::invalid_argument("AttractiveParams: k_a must be finite and > 0");
+  ParamError check() const noexcept {
+    if (!(k_a > 0.0) || !std::isfinite(k_a)) return {"AttractiveParams", "k_a", "must be finite and > 0"};
     if (!(switch_distance_m > 0.0) || !std::isfinite(switch_distance_m))
-      throw std::invalid_argument("AttractiveParams: switch_distance_m must be finite and > 0");
+      return {"AttractiveParams", "switch_distance_m", "must be finite and > 0"};
+    return {};
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 };
 
 /// Per-obstacle repulsion: k_r_i, range of influence eta_0_i and exponent gamma (eq. 19).
@@ -33,12 +38,15 @@ struct RepulsiveParams {
   double eta0_m = 2.5;
   int gamma = 3;  ///< the paper allows 2 or 3; the authors flew 3
 
-  void validate() const {
-    if (!(k_r > 0.0) || !std::isfinite(k_r)) throw std::invalid_argument("RepulsiveParams: k_r must be finite and > 0");
-    if (!(eta0_m > 0.0) || !std::isfinite(eta0_m))
-      throw std::invalid_argument("RepulsiveParams: eta0_m must be finite and > 0");
-    if (gamma != 2 && gamma != 3) throw std::invalid_argument("RepulsiveParams: gamma must be 2 or 3");
+  ParamError check() const noexcept {
+    if (!(k_r > 0.0) || !std::isfinite(k_r)) return {"RepulsiveParams", "k_r", "must be finite and > 0"};
+    if (!(eta0_m > 0.0) || !std::isfinite(eta0_m)) return {"RepulsiveParams", "eta0_m", "must be finite and > 0"};
+    if (gamma != 2 && gamma != 3) return {"RepulsiveParams", "gamma", "must be 2 or 3"};
+    return {};
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 };
 
 /// Smallest eta used in eq. (20). The law grows like 1/eta^(gamma+1) and is infinite on
@@ -143,12 +151,17 @@ struct ApfParams {
   RepulsiveParams repulsive{};  ///< default k_r, eta_0, gamma
   double eta_min_m = kDefaultEtaMin_m;
 
-  void validate() const {
-    attractive.validate();
-    repulsive.validate();
+  /// The first error of attractive, repulsive (their own `where`), then eta_min_m.
+  ParamError check() const noexcept {
+    if (const ParamError e = attractive.check()) return e;
+    if (const ParamError e = repulsive.check()) return e;
     if (!(eta_min_m > 0.0) || !(eta_min_m < repulsive.eta0_m))
-      throw std::invalid_argument("ApfParams: eta_min_m must be in (0, repulsive.eta0_m)");
+      return {"ApfParams", "eta_min_m", "must be in (0, repulsive.eta0_m)"};
+    return {};
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 };
 
 /// Sums eq. (20) over the obstacles a geometry source reports (the sum of eq. 22) without
@@ -236,12 +249,29 @@ ApfForce total_force(const Eigen::Vector3d& q, const Eigen::Vector3d& q_goal, co
 /// many points is stronger and smoother, and scales with the sampling density.
 class SurfacePointSource {
  public:
+  static ParamError check(const RepulsiveParams& params, double vehicle_radius_m = 0.0) noexcept {
+    if (const ParamError e = params.check()) return e;
+    if (!(vehicle_radius_m >= 0.0)) return {"SurfacePointSource", "vehicle_radius_m", "must be >= 0"};
+    return {};
+  }
+  /// No-throw construction: empty, with `error` set, when check(params, vehicle_radius_m) fails.
+  static std::optional<SurfacePointSource> create(std::vector<Eigen::Vector3d> points, const RepulsiveParams& params,
+                                                  double vehicle_radius_m, ParamError& error) noexcept {
+    error = check(params, vehicle_radius_m);
+    if (error) return std::nullopt;
+    return SurfacePointSource(unchecked, std::move(points), params, vehicle_radius_m);
+  }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  /// Throws std::invalid_argument when check(params, vehicle_radius_m) fails.
   SurfacePointSource(std::vector<Eigen::Vector3d> points, const RepulsiveParams& params,
                      double vehicle_radius_m = 0.0)
-      : points_(std::move(points)), params_(params), radius_m_(vehicle_radius_m) {
-    params_.validate();
-    if (!(radius_m_ >= 0.0)) throw std::invalid_argument("SurfacePointSource: vehicle_radius_m must be >= 0");
-  }
+      : SurfacePointSource(throw_if_error(check(params, vehicle_radius_m)), std::move(points), params,
+                           vehicle_radius_m) {}
+#endif
+  /// The arguments must pass check(params, vehicle_radius_m).
+  SurfacePointSource(Unchecked, std::vector<Eigen::Vector3d>&& points, const RepulsiveParams& params,
+                     double vehicle_radius_m) noexcept
+      : points_(std::move(points)), params_(params), radius_m_(vehicle_radius_m) {}
 
   void operator()(const Eigen::Vector3d& q, RepulsionAccumulator& acc) const noexcept {
     const double reach = params_.eta0_m + radius_m_;
@@ -266,10 +296,14 @@ class SurfacePointSource {
 
 /// Surface points of a vertical cylinder standing at (x, y) with its top at z = base_z - h
 /// (NED): n_angles around x n_heights from base to top, as the authors sampled theirs.
+/// Empty, with `error` set, unless n_angles >= 1 and n_heights >= 2.
 inline std::vector<Eigen::Vector3d> discretise_cylinder_surface(double x_m, double y_m, double radius_m,
                                                                 double height_m, int n_angles, int n_heights,
-                                                                double base_z_m = 0.0) {
-  if (n_angles < 1 || n_heights < 2) throw std::invalid_argument("discretise_cylinder_surface: need n_angles >= 1, n_heights >= 2");
+                                                                double base_z_m, ParamError& error) {
+  error = {};
+  if (n_angles < 1) error = {"discretise_cylinder_surface", "n_angles", "must be >= 1"};
+  else if (n_heights < 2) error = {"discretise_cylinder_surface", "n_heights", "must be >= 2"};
+  if (error) return {};
   std::vector<Eigen::Vector3d> pts;
   pts.reserve(static_cast<std::size_t>(n_angles) * static_cast<std::size_t>(n_heights));
   for (int j = 0; j < n_heights; ++j) {
@@ -281,5 +315,18 @@ inline std::vector<Eigen::Vector3d> discretise_cylinder_surface(double x_m, doub
   }
   return pts;
 }
+
+#if GEOFLIGHT_HAS_EXCEPTIONS
+/// As above; throws std::invalid_argument instead.
+inline std::vector<Eigen::Vector3d> discretise_cylinder_surface(double x_m, double y_m, double radius_m,
+                                                                double height_m, int n_angles, int n_heights,
+                                                                double base_z_m = 0.0) {
+  ParamError error;
+  std::vector<Eigen::Vector3d> pts =
+      discretise_cylinder_surface(x_m, y_m, radius_m, height_m, n_angles, n_heights, base_z_m, error);
+  throw_if_error(error);
+  return pts;
+}
+#endif
 
 }  // namespace geoflight::planning

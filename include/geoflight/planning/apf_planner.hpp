@@ -18,7 +18,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
-#include <stdexcept>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -81,19 +81,26 @@ struct OfflinePlannerParams {
   bool escape = false;
   LocalMinimumParams escape_params{};
 
-  void validate() const {
-    apf.validate();
-    alpha.validate();
-    stuck.validate();
-    escape_params.validate();
-    if (std::isnan(reference_clearance_m)) throw std::invalid_argument("OfflinePlannerParams: reference_clearance_m is NaN");
-    if (!(ground_clearance_m >= 0.0)) throw std::invalid_argument("OfflinePlannerParams: ground_clearance_m must be >= 0");
-    if (!(dt_s > 0.0) || !std::isfinite(dt_s)) throw std::invalid_argument("OfflinePlannerParams: dt_s must be finite and > 0");
-    if (!(goal_tolerance_m > 0.0)) throw std::invalid_argument("OfflinePlannerParams: goal_tolerance_m must be > 0");
-    if (!(max_speed_mps > 0.0)) throw std::invalid_argument("OfflinePlannerParams: max_speed_mps must be > 0");
-    if (max_iterations == 0 || !(max_time_s > 0.0))
-      throw std::invalid_argument("OfflinePlannerParams: max_iterations and max_time_s must be > 0");
+  /// The first error of apf, alpha, stuck, escape_params (their own `where`), then of the
+  /// planner's own fields.
+  ParamError check() const noexcept {
+    if (const ParamError e = apf.check()) return e;
+    if (const ParamError e = alpha.check()) return e;
+    if (const ParamError e = stuck.check()) return e;
+    if (const ParamError e = escape_params.check()) return e;
+    auto fail = [](const char* field, const char* message) { return ParamError{"OfflinePlannerParams", field, message}; };
+    if (std::isnan(reference_clearance_m)) return fail("reference_clearance_m", "is NaN");
+    if (!(ground_clearance_m >= 0.0)) return fail("ground_clearance_m", "must be >= 0");
+    if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return fail("dt_s", "must be finite and > 0");
+    if (!(goal_tolerance_m > 0.0)) return fail("goal_tolerance_m", "must be > 0");
+    if (!(max_speed_mps > 0.0)) return fail("max_speed_mps", "must be > 0");
+    if (max_iterations == 0) return fail("max_iterations", "must be > 0");
+    if (!(max_time_s > 0.0)) return fail("max_time_s", "must be > 0");
+    return {};
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 };
 
 struct Waypoint {
@@ -117,7 +124,19 @@ struct OfflinePlan {
 
 class OfflineApfPlanner {
  public:
-  explicit OfflineApfPlanner(const OfflinePlannerParams& p) : p_(p) { p_.validate(); }
+  static ParamError check(const OfflinePlannerParams& p) noexcept { return p.check(); }
+  /// No-throw construction: empty, with `error` set, when check(p) fails.
+  static std::optional<OfflineApfPlanner> create(const OfflinePlannerParams& p, ParamError& error) noexcept {
+    error = check(p);
+    if (error) return std::nullopt;
+    return OfflineApfPlanner(unchecked, p);
+  }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  /// Throws std::invalid_argument when check(p) fails.
+  explicit OfflineApfPlanner(const OfflinePlannerParams& p) : OfflineApfPlanner(throw_if_error(check(p)), p) {}
+#endif
+  /// `p` must pass check(p).
+  OfflineApfPlanner(Unchecked, const OfflinePlannerParams& p) noexcept : p_(p) {}
 
   const OfflinePlannerParams& params() const noexcept { return p_; }
 
@@ -125,7 +144,7 @@ class OfflineApfPlanner {
   template <class Source>
   OfflinePlan plan(const Eigen::Vector3d& start, const Eigen::Vector3d& goal, Source&& source) const {
     OfflinePlan out;
-    ForceFilter filter(p_.alpha);
+    ForceFilter filter(unchecked, p_.alpha);  // p_ passed check()
     StuckMonitor stuck(p_.stuck);
     Eigen::Vector3d q = start;
     double t = 0.0;
@@ -137,7 +156,7 @@ class OfflineApfPlanner {
       out.status = ApfStatus::reached;
       return out;
     }
-    LocalMinimumEscapeCore escape(p_.escape_params);
+    LocalMinimumEscapeCore escape(unchecked, p_.escape_params);
     for (std::size_t k = 0; k < p_.max_iterations; ++k) {
       ApfForce F = total_force(q, goal, p_.apf, source);
       out.max_repulsive_force = std::max(out.max_repulsive_force, F.repulsive.norm());
@@ -259,19 +278,28 @@ struct DynamicApfParams {
   /// holds instead of drifting on.
   bool hold_when_stuck = false;
 
-  void validate() const {
-    apf.validate();
-    alpha.validate();
-    stuck.validate();
-    if (shaper.enabled()) shaper.validate();
-    if (!(goal_tolerance_m > 0.0)) throw std::invalid_argument("DynamicApfParams: goal_tolerance_m must be > 0");
-    if (!(max_speed_mps > 0.0)) throw std::invalid_argument("DynamicApfParams: max_speed_mps must be > 0");
-    if (max_iterations == 0 || !(max_time_s > 0.0))
-      throw std::invalid_argument("DynamicApfParams: max_iterations and max_time_s must be > 0");
-    if (std::isnan(reference_clearance_m)) throw std::invalid_argument("DynamicApfParams: reference_clearance_m is NaN");
-    if (!(ground_clearance_m >= 0.0)) throw std::invalid_argument("DynamicApfParams: ground_clearance_m must be >= 0");
-    if (!(max_lead_m > 0.0)) throw std::invalid_argument("DynamicApfParams: max_lead_m must be > 0");
+  /// The first error of apf, alpha, stuck, shaper when enabled (their own `where`), then of
+  /// the planner's own fields.
+  ParamError check() const noexcept {
+    if (const ParamError e = apf.check()) return e;
+    if (const ParamError e = alpha.check()) return e;
+    if (const ParamError e = stuck.check()) return e;
+    if (shaper.enabled()) {
+      if (const ParamError e = shaper.check()) return e;
+    }
+    auto fail = [](const char* field, const char* message) { return ParamError{"DynamicApfParams", field, message}; };
+    if (!(goal_tolerance_m > 0.0)) return fail("goal_tolerance_m", "must be > 0");
+    if (!(max_speed_mps > 0.0)) return fail("max_speed_mps", "must be > 0");
+    if (max_iterations == 0) return fail("max_iterations", "must be > 0");
+    if (!(max_time_s > 0.0)) return fail("max_time_s", "must be > 0");
+    if (std::isnan(reference_clearance_m)) return fail("reference_clearance_m", "is NaN");
+    if (!(ground_clearance_m >= 0.0)) return fail("ground_clearance_m", "must be >= 0");
+    if (!(max_lead_m > 0.0)) return fail("max_lead_m", "must be > 0");
+    return {};
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 };
 
 /// The planner's reference for the position controller.
@@ -289,9 +317,20 @@ struct DesiredState {
 
 class DynamicApf {
  public:
-  explicit DynamicApf(const DynamicApfParams& p) : p_(p), filter_(p.alpha), stuck_(p.stuck), shaper_(p.shaper) {
-    p_.validate();
+  static ParamError check(const DynamicApfParams& p) noexcept { return p.check(); }
+  /// No-throw construction: empty, with `error` set, when check(p) fails.
+  static std::optional<DynamicApf> create(const DynamicApfParams& p, ParamError& error) noexcept {
+    error = check(p);
+    if (error) return std::nullopt;
+    return DynamicApf(unchecked, p);
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  /// Throws std::invalid_argument when check(p) fails.
+  explicit DynamicApf(const DynamicApfParams& p) : DynamicApf(throw_if_error(check(p)), p) {}
+#endif
+  /// `p` must pass check(p) (which covers the filter's and the shaper's parameters).
+  DynamicApf(Unchecked, const DynamicApfParams& p) noexcept
+      : p_(p), filter_(unchecked, p.alpha), stuck_(p.stuck), shaper_(unchecked, p.shaper) {}
 
   /// Starts at rest at p0 (v = 0; unshaped, the first a_d is v_1 / T_s: use the filter or the
   /// shaper to soften it).

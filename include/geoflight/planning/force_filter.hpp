@@ -7,7 +7,9 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+#include <optional>
+
+#include "geoflight/core/param_error.hpp"
 
 namespace geoflight::planning {
 
@@ -29,13 +31,21 @@ struct AlphaSchedule {
   static AlphaSchedule off() noexcept { return AlphaSchedule{Mode::off, 1.0, 0.0, 1.0, 1.0}; }
   static AlphaSchedule constant(double alpha) noexcept { return AlphaSchedule{Mode::constant, alpha, 0.0, alpha, alpha}; }
 
-  void validate() const {
-    if (mode == Mode::off) return;
-    if (!(alpha_min > 0.0) || !(alpha_max <= 1.0) || !(alpha_min <= alpha_max))
-      throw std::invalid_argument("AlphaSchedule: need 0 < alpha_min <= alpha_max <= 1");
-    if (mode == Mode::quadratic && (!(alpha0 > 0.0) || !(rate_per_s > 0.0) || !std::isfinite(alpha0 * rate_per_s)))
-      throw std::invalid_argument("AlphaSchedule: quadratic mode needs alpha0 > 0 and rate_per_s > 0");
+  ParamError check() const noexcept {
+    if (mode == Mode::off) return {};
+    const char* range = "must satisfy 0 < alpha_min <= alpha_max <= 1";
+    if (!(alpha_min > 0.0)) return {"AlphaSchedule", "alpha_min", range};
+    if (!(alpha_max <= 1.0) || !(alpha_min <= alpha_max)) return {"AlphaSchedule", "alpha_max", range};
+    if (mode == Mode::quadratic) {
+      const char* quadratic = "must be > 0 in quadratic mode (and alpha0 * rate_per_s finite)";
+      if (!(alpha0 > 0.0)) return {"AlphaSchedule", "alpha0", quadratic};
+      if (!(rate_per_s > 0.0) || !std::isfinite(alpha0 * rate_per_s)) return {"AlphaSchedule", "rate_per_s", quadratic};
+    }
+    return {};
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 
   double alpha(double t_s) const noexcept {
     switch (mode) {
@@ -55,7 +65,20 @@ struct AlphaSchedule {
 /// Eq. (30) on a 3-vector. Time is given by the caller, never read from a clock.
 class ForceFilter {
  public:
-  explicit ForceFilter(const AlphaSchedule& schedule = AlphaSchedule{}) : schedule_(schedule) { schedule_.validate(); }
+  static ParamError check(const AlphaSchedule& schedule) noexcept { return schedule.check(); }
+  /// No-throw construction: empty, with `error` set, when check(schedule) fails.
+  static std::optional<ForceFilter> create(const AlphaSchedule& schedule, ParamError& error) noexcept {
+    error = check(schedule);
+    if (error) return std::nullopt;
+    return ForceFilter(unchecked, schedule);
+  }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  /// Throws std::invalid_argument when check(schedule) fails.
+  explicit ForceFilter(const AlphaSchedule& schedule = AlphaSchedule{})
+      : ForceFilter(throw_if_error(check(schedule)), schedule) {}
+#endif
+  /// `schedule` must pass check(schedule).
+  ForceFilter(Unchecked, const AlphaSchedule& schedule) noexcept : schedule_(schedule) {}
 
   /// F_f(0) before the first update; zero by default so the output starts from rest.
   void reset(const Eigen::Vector3d& initial = Eigen::Vector3d::Zero()) noexcept { filtered_ = initial; }

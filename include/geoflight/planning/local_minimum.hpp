@@ -50,7 +50,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
+#include <optional>
 
 #include "geoflight/planning/apf.hpp"
 #include "geoflight/planning/stuck_monitor.hpp"
@@ -70,16 +70,22 @@ struct LocalMinimumParams {
   int default_side = +1;            ///< +1: t = z x n (NED z down: clockwise seen from above)
   double probe_distance_m = 1.5;    ///< lateral probes that choose the side (0: no probing)
 
-  void validate() const {
-    detect.validate();
-    if (!(vortex_gain > 0.0) || !std::isfinite(vortex_gain)) throw std::invalid_argument("LocalMinimumParams: vortex_gain must be > 0");
-    if (!(fade_fraction > 0.0 && fade_fraction <= 1.0)) throw std::invalid_argument("LocalMinimumParams: fade_fraction must be in (0, 1]");
-    if (!(release_distance_m >= 0.0)) throw std::invalid_argument("LocalMinimumParams: release_distance_m must be >= 0");
-    if (!(escape_timeout_s > 0.0)) throw std::invalid_argument("LocalMinimumParams: escape_timeout_s must be > 0");
-    if (max_side_flips < 0) throw std::invalid_argument("LocalMinimumParams: max_side_flips must be >= 0");
-    if (default_side != 1 && default_side != -1) throw std::invalid_argument("LocalMinimumParams: default_side must be +1 or -1");
-    if (!(probe_distance_m >= 0.0)) throw std::invalid_argument("LocalMinimumParams: probe_distance_m must be >= 0");
+  /// The first error of `detect` (where "StuckParams"), then of the escape's own fields.
+  ParamError check() const noexcept {
+    if (const ParamError e = detect.check()) return e;
+    auto fail = [](const char* field, const char* message) { return ParamError{"LocalMinimumParams", field, message}; };
+    if (!(vortex_gain > 0.0) || !std::isfinite(vortex_gain)) return fail("vortex_gain", "must be > 0");
+    if (!(fade_fraction > 0.0 && fade_fraction <= 1.0)) return fail("fade_fraction", "must be in (0, 1]");
+    if (!(release_distance_m >= 0.0)) return fail("release_distance_m", "must be >= 0");
+    if (!(escape_timeout_s > 0.0)) return fail("escape_timeout_s", "must be > 0");
+    if (max_side_flips < 0) return fail("max_side_flips", "must be >= 0");
+    if (default_side != 1 && default_side != -1) return fail("default_side", "must be +1 or -1");
+    if (!(probe_distance_m >= 0.0)) return fail("probe_distance_m", "must be >= 0");
+    return {};
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 };
 
 enum class EscapeState { kIdle, kEscaping, kGaveUp };
@@ -97,9 +103,20 @@ inline const char* to_string(EscapeState s) noexcept {
 /// the raw eq. (22) terms once per cycle (update), ask it for the field at q (vortex).
 class LocalMinimumEscapeCore {
  public:
-  explicit LocalMinimumEscapeCore(const LocalMinimumParams& p = LocalMinimumParams{}) : p_(p), monitor_(p.detect) {
-    p_.validate();
+  static ParamError check(const LocalMinimumParams& p) noexcept { return p.check(); }
+  /// No-throw construction: empty, with `error` set, when check(p) fails.
+  static std::optional<LocalMinimumEscapeCore> create(const LocalMinimumParams& p, ParamError& error) noexcept {
+    error = check(p);
+    if (error) return std::nullopt;
+    return LocalMinimumEscapeCore(unchecked, p);
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  /// Throws std::invalid_argument when check(p) fails.
+  explicit LocalMinimumEscapeCore(const LocalMinimumParams& p = LocalMinimumParams{})
+      : LocalMinimumEscapeCore(throw_if_error(check(p)), p) {}
+#endif
+  /// `p` must pass check(p).
+  LocalMinimumEscapeCore(Unchecked, const LocalMinimumParams& p) noexcept : p_(p), monitor_(p.detect) {}
 
   /// Restarts detection for a (new) goal; keeps the counters.
   void reset(double t_s, const Eigen::Vector3d& q, const Eigen::Vector3d& goal) noexcept {
@@ -227,10 +244,25 @@ class LocalMinimumEscapeCore {
 template <class Source>
 class LocalMinimumEscape {
  public:
-  LocalMinimumEscape(Source& inner, const ApfParams& apf, const LocalMinimumParams& p = LocalMinimumParams{})
-      : inner_(&inner), apf_(apf), core_(p) {
-    apf_.validate();
+  static ParamError check(const ApfParams& apf, const LocalMinimumParams& p) noexcept {
+    if (const ParamError e = p.check()) return e;
+    return apf.check();
   }
+  /// No-throw construction: empty, with `error` set, when check(apf, p) fails.
+  static std::optional<LocalMinimumEscape> create(Source& inner, const ApfParams& apf, const LocalMinimumParams& p,
+                                                  ParamError& error) noexcept {
+    error = check(apf, p);
+    if (error) return std::nullopt;
+    return LocalMinimumEscape(unchecked, inner, apf, p);
+  }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  /// Throws std::invalid_argument when check(apf, p) fails.
+  LocalMinimumEscape(Source& inner, const ApfParams& apf, const LocalMinimumParams& p = LocalMinimumParams{})
+      : LocalMinimumEscape(throw_if_error(check(apf, p)), inner, apf, p) {}
+#endif
+  /// The arguments must pass check(apf, p).
+  LocalMinimumEscape(Unchecked, Source& inner, const ApfParams& apf, const LocalMinimumParams& p) noexcept
+      : inner_(&inner), apf_(apf), core_(unchecked, p) {}
 
   /// Once per planner cycle, before DynamicApf::step at the same q: evaluates the raw eq. (22)
   /// terms through the inner source, advances detection and the escape state by dt_s.

@@ -27,7 +27,9 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+#include <optional>
+
+#include "geoflight/core/param_error.hpp"
 
 namespace geoflight::planning {
 
@@ -43,12 +45,17 @@ struct ReferenceShaperParams {
     return std::isfinite(max_acceleration_mps2) || std::isfinite(max_jerk_mps3) || std::isfinite(max_snap_mps4);
   }
 
-  void validate() const {
-    for (double b : {max_acceleration_mps2, max_jerk_mps3, max_snap_mps4})
-      if (!(b > 0.0)) throw std::invalid_argument("reference shaper: acceleration, jerk and snap bounds must be > 0");
-    if (!(design_step_mps > 0.0) || !std::isfinite(design_step_mps))
-      throw std::invalid_argument("reference shaper: design_step_mps must be finite and > 0");
+  ParamError check() const noexcept {
+    auto fail = [](const char* field, const char* message) { return ParamError{"reference shaper", field, message}; };
+    if (!(max_acceleration_mps2 > 0.0)) return fail("max_acceleration_mps2", "must be > 0");
+    if (!(max_jerk_mps3 > 0.0)) return fail("max_jerk_mps3", "must be > 0");
+    if (!(max_snap_mps4 > 0.0)) return fail("max_snap_mps4", "must be > 0");
+    if (!(design_step_mps > 0.0) || !std::isfinite(design_step_mps)) return fail("design_step_mps", "must be finite and > 0");
+    return {};
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 
   /// tau of the triple pole: the smallest for which a step of design_step_mps stays in bounds.
   double time_constant_s() const noexcept {
@@ -75,9 +82,22 @@ struct ShapedReference {
 
 class ReferenceShaper {
  public:
-  explicit ReferenceShaper(const ReferenceShaperParams& p = ReferenceShaperParams{}) : p_(p) {
+  /// A disabled shaper (all bounds infinite) is not checked.
+  static ParamError check(const ReferenceShaperParams& p) noexcept { return p.enabled() ? p.check() : ParamError{}; }
+  /// No-throw construction: empty, with `error` set, when check(p) fails.
+  static std::optional<ReferenceShaper> create(const ReferenceShaperParams& p, ParamError& error) noexcept {
+    error = check(p);
+    if (error) return std::nullopt;
+    return ReferenceShaper(unchecked, p);
+  }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  /// Throws std::invalid_argument when check(p) fails.
+  explicit ReferenceShaper(const ReferenceShaperParams& p = ReferenceShaperParams{})
+      : ReferenceShaper(throw_if_error(check(p)), p) {}
+#endif
+  /// `p` must pass check(p).
+  ReferenceShaper(Unchecked, const ReferenceShaperParams& p) noexcept : p_(p) {
     if (p_.enabled()) {
-      p_.validate();
       const double tau = std::max(p_.time_constant_s(), 1e-6);
       k3_ = 3.0 / tau;
       k2_ = 1.0 / tau;

@@ -4,7 +4,8 @@
 // local_minimum.hpp. Header-only, allocation-free.
 
 #include <algorithm>
-#include <stdexcept>
+
+#include "geoflight/core/param_error.hpp"
 
 namespace geoflight::planning {
 
@@ -31,11 +32,18 @@ struct StuckParams {
   double min_progress_m = 0.05;
   double active_beyond_m = 1.0;    ///< only judged while |q - q_goal| exceeds this
 
-  void validate() const {
-    if (!(min_force >= 0.0) || !(force_hold_s >= 0.0) || !(window_s > 0.0) || !(min_progress_m >= 0.0) ||
-        !(active_beyond_m >= 0.0))
-      throw std::invalid_argument("StuckParams: thresholds must be >= 0 and window_s > 0");
+  ParamError check() const noexcept {
+    auto fail = [](const char* field, const char* message) { return ParamError{"StuckParams", field, message}; };
+    if (!(min_force >= 0.0)) return fail("min_force", "must be >= 0");
+    if (!(force_hold_s >= 0.0)) return fail("force_hold_s", "must be >= 0");
+    if (!(window_s > 0.0)) return fail("window_s", "must be > 0");
+    if (!(min_progress_m >= 0.0)) return fail("min_progress_m", "must be >= 0");
+    if (!(active_beyond_m >= 0.0)) return fail("active_beyond_m", "must be >= 0");
+    return {};
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 };
 
 /// The stuck test of StuckParams as a small state machine; no memory beyond a few scalars.
