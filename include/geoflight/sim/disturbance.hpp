@@ -6,7 +6,8 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
-#include <stdexcept>
+
+#include "geoflight/core/param_error.hpp"
 
 #include "geoflight/state/rigid_body_state.hpp"
 
@@ -26,19 +27,42 @@ struct DisturbanceTerm {
   double phase_rad = 0.0;                               ///< sinusoid
   Eigen::Vector3d wind_mps = Eigen::Vector3d::Zero();   ///< wind drag: air velocity, world
   double drag_coefficient_Ns2pm2 = 0.0;                 ///< f = c |w - v| (w - v)
+
+  ParamError check() const noexcept {
+    auto fail = [](const char* field, const char* message) { return ParamError{"disturbances", field, message}; };
+    if (!(end_s > start_s)) return fail("end_s", "must be > start_s");
+    if (!force_N.allFinite()) return fail("force_N", "must be finite");
+    if (!torque_Nm.allFinite()) return fail("torque_Nm", "must be finite");
+    if (!wind_mps.allFinite()) return fail("wind_mps", "must be finite");
+    if (!std::isfinite(frequency_hz)) return fail("frequency_hz", "must be finite");
+    if (!(drag_coefficient_Ns2pm2 >= 0.0)) return fail("drag_coefficient_Ns2pm2", "must be >= 0");
+    return {};
+  }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 };
 
 class Disturbances {
  public:
   static constexpr int kMaxTerms = 16;
 
-  void add(const DisturbanceTerm& term) {
-    if (n_ == kMaxTerms) throw std::invalid_argument("disturbances: at most 16 terms");
-    if (!(term.end_s > term.start_s) || !term.force_N.allFinite() || !term.torque_Nm.allFinite() ||
-        !term.wind_mps.allFinite() || !std::isfinite(term.frequency_hz) || !(term.drag_coefficient_Ns2pm2 >= 0.0))
-      throw std::invalid_argument("disturbances: a term needs end_s > start_s and finite values");
+  /// Adds `term`; false, with `error` set, when it fails its check() or all kMaxTerms are taken.
+  bool add(const DisturbanceTerm& term, ParamError& error) noexcept {
+    static_assert(kMaxTerms == 16, "the message below spells out kMaxTerms");
+    error = n_ == kMaxTerms ? ParamError{"disturbances", "terms", "may be at most 16"} : term.check();
+    if (error) return false;
     terms_[n_++] = term;
+    return true;
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  /// As above; throws std::invalid_argument instead.
+  void add(const DisturbanceTerm& term) {
+    ParamError error;
+    add(term, error);
+    throw_if_error(error);
+  }
+#endif
   int size() const noexcept { return n_; }
 
   ExternalWrench operator()(double t, const RigidBodyState& x) const noexcept {

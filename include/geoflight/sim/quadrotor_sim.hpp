@@ -21,7 +21,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+#include <optional>
 
 #include "geoflight/math/so3.hpp"
 #include "geoflight/model/inertia.hpp"
@@ -38,10 +38,13 @@ struct SimParams {
   double dt_s = 1e-3;           ///< fixed RK4 step
   bool ground_enabled = true;   ///< the plane z = 0
   bool motor_dynamics = true;   ///< first-order lag; off: rotor speed = command
-  void validate() const {
-    if (!(std::isfinite(dt_s) && dt_s > 0.0 && dt_s <= 0.1))
-      throw std::invalid_argument("simulator: dt_s must be in (0, 0.1] s");
+  ParamError check() const noexcept {
+    if (!(std::isfinite(dt_s) && dt_s > 0.0 && dt_s <= 0.1)) return {"simulator", "dt_s", "must be in (0, 0.1] s"};
+    return {};
   }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  void validate() const { throw_if_error(check()); }
+#endif
 };
 
 /// A disturbance that is the same at every stage.
@@ -52,10 +55,25 @@ struct ConstantWrench {
 
 class QuadrotorSim {
  public:
+  static ParamError check(const model::QuadrotorParams& plant, const SimParams& params) noexcept {
+    if (const ParamError e = plant.check()) return e;
+    return params.check();
+  }
+  /// No-throw construction: empty, with `error` set, when check(plant, params) fails.
+  static std::optional<QuadrotorSim> create(const model::QuadrotorParams& plant, const SimParams& params,
+                                            ParamError& error) noexcept {
+    error = check(plant, params);
+    if (error) return std::nullopt;
+    return QuadrotorSim(unchecked, plant, params);
+  }
+#if GEOFLIGHT_HAS_EXCEPTIONS
+  /// Throws std::invalid_argument when check(plant, params) fails.
   QuadrotorSim(const model::QuadrotorParams& plant, const SimParams& params)
+      : QuadrotorSim(throw_if_error(check(plant, params)), plant, params) {}
+#endif
+  /// The arguments must pass check(plant, params).
+  QuadrotorSim(Unchecked, const model::QuadrotorParams& plant, const SimParams& params) noexcept
       : plant_(plant), params_(params) {
-    plant_.validate();
-    params_.validate();
     A_ = model::allocation_matrix(plant_);
     A_eff_ = A_;
     A_inv_ = A_.inverse();

@@ -1,7 +1,7 @@
 #pragma once
 // Re-timing a minimum-jerk trajectory so that the vehicle can fly it: the same waypoints
 // (positions and yaws), with the times stretched where the reference would ask more than the
-// flight envelope allows. Set-up code (allocates, may throw); the result is an ordinary
+// flight envelope allows. Set-up code (allocates; an invalid input is reported); the result is an ordinary
 // MinJerkTrajectory whose evaluate() stays allocation-free.
 //
 // What is checked, on the fitted trajectory at equally spaced samples of every segment,
@@ -41,7 +41,7 @@
 //     it always succeeds when the envelope admits hover (as lambda -> infinity the reference
 //     tends to hover: a, j, s, yaw rates -> 0, thrust -> m g, tilt and torque -> 0), which
 //     needs thrust_max_N > m g; an envelope that cannot hover admits no reference and is
-//     rejected with std::invalid_argument, as is one whose rotors leave no torque at hover.
+//     rejected (ParamError, or std::invalid_argument), as is one whose rotors leave no torque at hover.
 //  3. Segment-wise (at most kTimingMaxIterations times): each segment's need is the largest
 //     least-lambda of its samples; a segment that needs lambda > 1 has its duration multiplied
 //     by min(lambda, kTimingMaxStep) and each neighbour by the square root of that (the fit
@@ -67,7 +67,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <stdexcept>
+#include <limits>
+#include <optional>
 #include <vector>
 
 #include "geoflight/control/desired_attitude.hpp"
@@ -113,22 +114,26 @@ struct TimingLimits {
   model::RotorVector w2_min = model::RotorVector::Zero(), w2_max = model::RotorVector::Zero();
 };
 
-inline TimingLimits timing_limits(const model::QuadrotorParams& vehicle, const model::FlightEnvelope& e) {
-  vehicle.validate();
+/// Fills `L`; the error when `vehicle` or `e` admits no reference.
+inline ParamError timing_limits(const model::QuadrotorParams& vehicle, const model::FlightEnvelope& e,
+                                TimingLimits& L) noexcept {
+  if (const ParamError err = vehicle.check()) return err;
+  auto fail = [](const char* field, const char* message) { return ParamError{"fit_within_envelope", field, message}; };
   auto positive = [](double x) { return x > 0.0; };  // false for NaN; +inf allowed
-  if (!(positive(e.mass_kg) && std::isfinite(e.mass_kg) && positive(e.gravity_mps2) && std::isfinite(e.gravity_mps2)))
-    throw std::invalid_argument("fit_within_envelope: the envelope's mass and gravity must be positive numbers");
-  if (!(positive(e.max_acceleration_mps2) && positive(e.max_jerk_mps3) && positive(e.thrust_max_N)))
-    throw std::invalid_argument("fit_within_envelope: the envelope's bounds must be > 0 (+inf: not checked)");
-  if (!(e.max_tilt_rad > 0.0 && e.max_tilt_rad < 0.5 * math::kPi))
-    throw std::invalid_argument("fit_within_envelope: the envelope's max_tilt_rad must be in (0, pi/2)");
-  if (!(e.torque_fraction > 0.0 && e.torque_fraction <= 1.0))
-    throw std::invalid_argument("fit_within_envelope: the envelope's torque_fraction must be in (0, 1]");
+  if (!(positive(e.mass_kg) && std::isfinite(e.mass_kg))) return fail("envelope.mass_kg", "must be a positive number");
+  if (!(positive(e.gravity_mps2) && std::isfinite(e.gravity_mps2)))
+    return fail("envelope.gravity_mps2", "must be a positive number");
+  const char* bound = "must be > 0 (+inf: not checked)";
+  if (!positive(e.max_acceleration_mps2)) return fail("envelope.max_acceleration_mps2", bound);
+  if (!positive(e.max_jerk_mps3)) return fail("envelope.max_jerk_mps3", bound);
+  if (!positive(e.thrust_max_N)) return fail("envelope.thrust_max_N", bound);
+  if (!(e.max_tilt_rad > 0.0 && e.max_tilt_rad < 0.5 * math::kPi)) return fail("envelope.max_tilt_rad", "must be in (0, pi/2)");
+  if (!(e.torque_fraction > 0.0 && e.torque_fraction <= 1.0)) return fail("envelope.torque_fraction", "must be in (0, 1]");
   // Hover must be admitted (with the margin the re-timing aims at), or no stretch helps.
   if (!(e.mass_kg * e.gravity_mps2 < kTimingMargin * e.thrust_max_N))
-    throw std::invalid_argument("fit_within_envelope: thrust_max_N leaves no margin over the hover thrust m g; "
-                                "no timing of any trajectory is feasible");
-  TimingLimits L;
+    return fail("envelope.thrust_max_N",
+                "leaves no margin over the hover thrust m g; no timing of any trajectory is feasible");
+  L = TimingLimits{};
   L.m = e.mass_kg;
   L.g = e.gravity_mps2;
   L.a_max = e.max_acceleration_mps2;
@@ -146,8 +151,8 @@ inline TimingLimits timing_limits(const model::QuadrotorParams& vehicle, const m
   // The hover wrench must leave every rotor room on both sides (else no torque at hover).
   const model::RotorVector w2_hover = L.B.col(3) * (L.m * L.g);
   if (!((w2_hover - L.w2_min).minCoeff() > 0.0 && (L.w2_max - w2_hover).minCoeff() > 0.0))
-    throw std::invalid_argument("fit_within_envelope: the rotors leave no torque at the hover thrust");
-  return L;
+    return fail("vehicle.rotors", "leave no torque at the hover thrust");
+  return {};
 }
 
 /// One sample of the reference: what the checks need.
@@ -181,7 +186,7 @@ inline double torque_share(const TimingSample& x, double lambda, const TimingLim
     const double d = w2_tau(i);
     if (d == 0.0) continue;
     const double room = d > 0.0 ? L.w2_max(i) - w2_T(i) : w2_T(i) - L.w2_min(i);
-    share = std::max(share, room > 0.0 ? std::abs(d) / room : INFINITY);
+    share = std::max(share, room > 0.0 ? std::abs(d) / room : std::numeric_limits<double>::infinity());
   }
   return share;
 }
@@ -310,18 +315,25 @@ inline std::vector<double> scaled_times(const std::vector<double>& t, double lam
 
 /// Fits a MinJerkTrajectory through the same positions and yaws, stretching the times where
 /// the reference would ask more than the envelope allows (see the top of this file). A
-/// feasible input comes back with its times unchanged. Set-up code: allocates; throws
-/// std::invalid_argument on inconsistent waypoints (as MinJerkTrajectory does), an invalid
-/// vehicle, or an envelope that admits no reference (bounds <= 0 or NaN, thrust_max_N not
-/// above m g / kTimingMargin, no torque at hover).
-inline MinJerkTrajectory fit_within_envelope(std::vector<double> times_s, const std::vector<Eigen::Vector3d>& positions_m,
-                                             const std::vector<double>& yaw_rad, const model::QuadrotorParams& vehicle,
-                                             const model::FlightEnvelope& envelope, TimingReport* report = nullptr) {
-  const detail::TimingLimits L = detail::timing_limits(vehicle, envelope);
+/// feasible input comes back with its times unchanged. Set-up code: allocates. Empty, with
+/// `error` set, for inconsistent waypoints (MinJerkTrajectory::check), an invalid vehicle, or
+/// an envelope that admits no reference (bounds <= 0 or NaN, thrust_max_N not above
+/// m g / kTimingMargin, no torque at hover).
+inline std::optional<MinJerkTrajectory> fit_within_envelope(std::vector<double> times_s,
+                                                            const std::vector<Eigen::Vector3d>& positions_m,
+                                                            const std::vector<double>& yaw_rad,
+                                                            const model::QuadrotorParams& vehicle,
+                                                            const model::FlightEnvelope& envelope, ParamError& error,
+                                                            TimingReport* report = nullptr) {
+  detail::TimingLimits L;
+  error = detail::timing_limits(vehicle, envelope, L);
+  if (error) return std::nullopt;
   TimingReport local;
   TimingReport& rep = report ? *report : local;
   rep = TimingReport{};
-  MinJerkTrajectory input(times_s, positions_m, yaw_rad);  // validates the waypoints
+  std::optional<MinJerkTrajectory> fit = MinJerkTrajectory::create(times_s, positions_m, yaw_rad, error);
+  if (!fit) return std::nullopt;
+  const MinJerkTrajectory& input = *fit;
   rep.duration_before_s = rep.duration_after_s = input.end_time() - input.start_time();
   const std::size_t n_seg = times_s.size() - 1;
   // Each segment's need: the largest least stretch of its samples that miss the (margin)
@@ -329,7 +341,7 @@ inline MinJerkTrajectory fit_within_envelope(std::vector<double> times_s, const 
   std::vector<double> need;
   const detail::TimingAssessment first = detail::assess(input, L, &need);
   detail::write_peaks(first, rep);
-  if (first.meets) return input;
+  if (first.meets) return fit;
   const double lambda_U = *std::max_element(need.begin(), need.end());
   rep.uniform_scale = lambda_U;
   const double duration_U = lambda_U * rep.duration_before_s;
@@ -355,12 +367,15 @@ inline MinJerkTrajectory fit_within_envelope(std::vector<double> times_s, const 
     }
     rep.iterations = it + 1;
     if (t.back() - t.front() > duration_U) break;  // no shorter than the uniform stretch
-    MinJerkTrajectory traj(t, positions_m, yaw_rad);
+    // Re-checked: the stretched times stay increasing unless round-off says otherwise.
+    fit = MinJerkTrajectory::create(t, positions_m, yaw_rad, error);
+    if (!fit) return std::nullopt;
+    const MinJerkTrajectory& traj = *fit;
     const detail::TimingAssessment a = detail::assess(traj, L, &need);
     if (a.meets_margin) {
       detail::write_peaks(a, rep);
       rep.duration_after_s = traj.end_time() - traj.start_time();
-      return traj;
+      return fit;
     }
   }
 
@@ -368,14 +383,29 @@ inline MinJerkTrajectory fit_within_envelope(std::vector<double> times_s, const 
   rep.uniform = true;
   double lambda = std::isfinite(lambda_U) ? lambda_U : 1.0;
   for (int k = 0;; ++k, lambda *= 1.02) {
-    MinJerkTrajectory traj(detail::scaled_times(times_s, lambda), positions_m, yaw_rad);
+    fit = MinJerkTrajectory::create(detail::scaled_times(times_s, lambda), positions_m, yaw_rad, error);
+    if (!fit) return std::nullopt;
+    const MinJerkTrajectory& traj = *fit;
     const detail::TimingAssessment a = detail::assess(traj, L, nullptr);
     if (a.meets || k == 49) {
       detail::write_peaks(a, rep);
       rep.duration_after_s = traj.end_time() - traj.start_time();
-      return traj;
+      return fit;
     }
   }
 }
+
+#if GEOFLIGHT_HAS_EXCEPTIONS
+/// As above; throws std::invalid_argument instead.
+inline MinJerkTrajectory fit_within_envelope(std::vector<double> times_s, const std::vector<Eigen::Vector3d>& positions_m,
+                                             const std::vector<double>& yaw_rad, const model::QuadrotorParams& vehicle,
+                                             const model::FlightEnvelope& envelope, TimingReport* report = nullptr) {
+  ParamError error;
+  std::optional<MinJerkTrajectory> traj =
+      fit_within_envelope(std::move(times_s), positions_m, yaw_rad, vehicle, envelope, error, report);
+  throw_if_error(error);
+  return std::move(*traj);
+}
+#endif
 
 }  // namespace geoflight::trajectory

@@ -16,11 +16,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <stdexcept>
-#include <string>
+#include <optional>
 #include <utility>
 #include <vector>
 
+#include "geoflight/core/param_error.hpp"
 #include "geoflight/math/constants.hpp"
 #include "geoflight/state/flat_reference.hpp"
 
@@ -33,11 +33,41 @@ class MinJerkTrajectory {
   /// times_s: strictly increasing t_k (s); positions_m: p_k (world NED, m); yaw_rad: psi_k
   /// (rad), either empty (yaw 0 throughout) or one per waypoint. Yaw waypoints are unwrapped
   /// so that each leg turns the short way; the reported yaw is continuous, not wrapped.
+  /// Empty when the waypoints are consistent (where "MinJerkTrajectory").
+  static ParamError check(const std::vector<double>& times_s, const std::vector<Eigen::Vector3d>& positions_m,
+                          const std::vector<double>& yaw_rad = {}) noexcept {
+    auto fail = [](const char* field, const char* message) { return ParamError{"MinJerkTrajectory", field, message}; };
+    const std::size_t n = times_s.size();
+    if (n < 2) return fail("times_s", "must hold at least 2 waypoints");
+    if (positions_m.size() != n) return fail("positions_m", "must hold one position per time");
+    if (!yaw_rad.empty() && yaw_rad.size() != n) return fail("yaw_rad", "must be empty or one per waypoint");
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!std::isfinite(times_s[k])) return fail("times_s", "must be finite");
+      if (!positions_m[k].allFinite()) return fail("positions_m", "must be finite");
+      if (!yaw_rad.empty() && !std::isfinite(yaw_rad[k])) return fail("yaw_rad", "must be finite");
+      if (k > 0 && !(times_s[k] > times_s[k - 1])) return fail("times_s", "must be strictly increasing");
+    }
+    return {};
+  }
+  /// No-throw construction (it allocates): empty, with `error` set, when check() fails.
+  static std::optional<MinJerkTrajectory> create(std::vector<double> times_s,
+                                                 const std::vector<Eigen::Vector3d>& positions_m,
+                                                 const std::vector<double>& yaw_rad, ParamError& error) {
+    error = check(times_s, positions_m, yaw_rad);
+    if (error) return std::nullopt;
+    return MinJerkTrajectory(unchecked, std::move(times_s), positions_m, yaw_rad);
+  }
+#if GEOFLIGHT_HAS_EXCEPTIONS
   /// Throws std::invalid_argument on inconsistent input.
   MinJerkTrajectory(std::vector<double> times_s, const std::vector<Eigen::Vector3d>& positions_m,
                     const std::vector<double>& yaw_rad = {})
+      : MinJerkTrajectory(throw_if_error(check(times_s, positions_m, yaw_rad)), std::move(times_s), positions_m,
+                          yaw_rad) {}
+#endif
+  /// The waypoints must pass check().
+  MinJerkTrajectory(Unchecked, std::vector<double>&& times_s, const std::vector<Eigen::Vector3d>& positions_m,
+                    const std::vector<double>& yaw_rad)
       : t_(std::move(times_s)) {
-    validate(positions_m, yaw_rad);
     const std::size_t n = t_.size();
     Knots knots(n);
     for (std::size_t k = 0; k < n; ++k) knots.p[k].head<3>() = positions_m[k];
@@ -100,28 +130,6 @@ class MinJerkTrajectory {
                                     a(n, Eigen::Vector4d::Zero()) {}
     std::vector<Eigen::Vector4d> p, v, a;  // (x, y, z, yaw) at each knot
   };
-
-  void validate(const std::vector<Eigen::Vector3d>& p, const std::vector<double>& yaw) const {
-    const std::size_t n = t_.size();
-    if (n < 2) throw std::invalid_argument("MinJerkTrajectory: need at least 2 waypoints");
-    if (p.size() != n) {
-      throw std::invalid_argument("MinJerkTrajectory: " + std::to_string(n) + " times but " +
-                                  std::to_string(p.size()) + " positions");
-    }
-    if (!yaw.empty() && yaw.size() != n) {
-      throw std::invalid_argument("MinJerkTrajectory: yaw must be empty or one per waypoint");
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      if (!std::isfinite(t_[k]) || !p[k].allFinite() || (!yaw.empty() && !std::isfinite(yaw[k]))) {
-        throw std::invalid_argument("MinJerkTrajectory: waypoint " + std::to_string(k) +
-                                    " is not finite");
-      }
-      if (k > 0 && !(t_[k] > t_[k - 1])) {
-        throw std::invalid_argument("MinJerkTrajectory: times must be strictly increasing (t[" +
-                                    std::to_string(k) + "] <= t[" + std::to_string(k - 1) + "])");
-      }
-    }
-  }
 
   static void unwrap_yaw(const std::vector<double>& yaw, Knots& knots) {
     if (yaw.empty()) return;
