@@ -86,7 +86,8 @@ PlannerSettings read_planner(const Section& planner, const Scenario& sc, Mission
 void read_limits(const Section& m, const Scenario& sc, Mission& mi) {
   mi.limits_enabled = !sc.ideal_actuators;
   mi.limits.max_tilt_rad = sc.controller.max_tilt_rad;
-  if (const std::optional<Section> l = m.optional_child("limits")) {
+  const std::optional<Section> l = m.optional_child("limits");
+  if (l) {
     mi.limits_enabled = l->boolean_or("enabled", mi.limits_enabled);
     mi.limits.thrust_fraction = l->number_or("thrust_fraction", mi.limits.thrust_fraction, 0.05, 1);
     mi.limits.torque_fraction = l->number_or("torque_fraction", mi.limits.torque_fraction, 0.01, 1);
@@ -96,10 +97,12 @@ void read_limits(const Section& m, const Scenario& sc, Mission& mi) {
     l->finish();
   }
   if (!mi.limits_enabled) return;
-  try {
-    (void)model::flight_envelope(sc.vehicle, mi.limits);
-  } catch (const std::invalid_argument& e) {
-    m.fail("limits", std::string("limits the vehicle can fly (") + e.what() + ")");
+  // The envelope's fields are the keys of limits: report at the one that failed, if given.
+  ParamError error;
+  if (!model::flight_envelope(sc.vehicle, mi.limits, error)) {
+    const std::string what = std::string("limits the vehicle can fly (") + describe(error) + ")";
+    if (l && l->has(error.field)) l->fail(error.field, what);
+    m.fail("limits", what);
   }
 }
 

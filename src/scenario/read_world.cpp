@@ -93,11 +93,9 @@ void read_disturbances(const Section& top, Scenario& sc) {
   for (const Section& d : top.list("disturbances")) {
     const sim::DisturbanceTerm t = read_disturbance(d);
     d.finish();
-    try {
-      sc.disturbances.add(t);
-    } catch (const std::invalid_argument& e) {
-      d.fail("type", e.what());
-    }
+    // A term's fields are the section's keys: report at the one that failed, if given.
+    ParamError error;
+    if (!sc.disturbances.add(t, error)) d.fail(d.has(error.field) ? error.field : "type", describe(error));
   }
 }
 

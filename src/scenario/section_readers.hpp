@@ -4,7 +4,6 @@
 // runner's business, not the loader's.
 
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 #include "geoflight/math/constants.hpp"
@@ -55,16 +54,12 @@ EstimatorSettings read_estimator(const Section& s);
 Faults read_faults(const Section& s, bool ideal_actuators);
 double read_log_rate(const Section& s, double base_hz);
 
-/// Runs `params.validate()` on what has been read so far and reports a failure at `key`:
+/// Runs `params.check()` on what has been read so far and reports a failure at `key`:
 /// called after each key, it names the key that made the parameters invalid (everything
-/// else is still its valid default), and validate() stays the one check of those values.
+/// else is still its valid default), and check() stays the one check of those values.
 template <class Params>
 void check_valid(const Section& s, const std::string& key, const Params& params, const char* what) {
-  try {
-    params.validate();
-  } catch (const std::invalid_argument& e) {
-    s.fail(key, std::string("a valid ") + what + " (" + e.what() + ")");
-  }
+  if (const ParamError e = params.check()) s.fail(key, std::string("a valid ") + what + " (" + describe(e) + ")");
 }
 
 }  // namespace geoflight::scenario::detail
