@@ -17,6 +17,36 @@ function(geoflight_test_suite name link)
 endfunction()
 
 geoflight_test_suite(core geoflight::core)
+
+# ---- every core header on its own, as flight firmware builds it (label core) -------------
+# One translation unit per header (each must be self-contained), generated at configure time
+# for every header the glob finds, compiled in the normal build: a throw, an RTTI use or a
+# warning in a core header breaks the build. -O0: only the front end's checks are wanted.
+set(core_header_flags -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror -Wdouble-promotion)
+file(GLOB_RECURSE core_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
+  ${PROJECT_SOURCE_DIR}/include/geoflight/core/*.hpp ${PROJECT_SOURCE_DIR}/include/geoflight/math/*.hpp
+  ${PROJECT_SOURCE_DIR}/include/geoflight/state/*.hpp ${PROJECT_SOURCE_DIR}/include/geoflight/model/*.hpp
+  ${PROJECT_SOURCE_DIR}/include/geoflight/control/*.hpp ${PROJECT_SOURCE_DIR}/include/geoflight/estimation/*.hpp
+  ${PROJECT_SOURCE_DIR}/include/geoflight/planning/*.hpp ${PROJECT_SOURCE_DIR}/include/geoflight/trajectory/*.hpp
+  ${PROJECT_SOURCE_DIR}/include/geoflight/sim/*.hpp)
+set(core_header_sources "")
+foreach(h IN LISTS core_headers)
+  string(MAKE_C_IDENTIFIER "${h}" name)
+  set(tu ${CMAKE_CURRENT_BINARY_DIR}/core_headers/${name}.cpp)
+  file(CONFIGURE OUTPUT ${tu} CONTENT "#include \"${h}\"\n")
+  list(APPEND core_header_sources ${tu})
+endforeach()
+add_library(core_headers_no_exceptions OBJECT ${core_header_sources})
+target_link_libraries(core_headers_no_exceptions PRIVATE geoflight::core)
+target_compile_options(core_headers_no_exceptions PRIVATE ${core_header_flags} -O0)
+list(LENGTH core_headers n_core_headers)
+# The test rebuilds the target (a no-op when the build is current), so that ctest -L core
+# reports a header that stopped compiling.
+add_test(NAME core_headers_no_exceptions
+  COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target core_headers_no_exceptions)
+set_tests_properties(core_headers_no_exceptions PROPERTIES LABELS core)
+string(JOIN " " core_header_flags_text ${core_header_flags})
+message(STATUS "${n_core_headers} core headers, each compiled alone with ${core_header_flags_text}")
 geoflight_test_suite(world geoflight::world)
 geoflight_test_suite(app geoflight::world)
 if(TARGET test_app)

@@ -3,7 +3,7 @@
 #         [-DCXX_COMPILER=<c++>] [-DBUILD_TYPE=Release] -P install_consumer.cmake
 #
 # 1. `cmake --install BUILD_DIR --prefix WORK_DIR/prefix`, and the installed layout.
-# 2. The installed geoflight::core headers (math, model, control, estimation, planning,
+# 2. The installed geoflight::core headers (core, math, state, model, control, estimation, planning,
 #    trajectory, sim) include no FCL, OctoMap, yaml-cpp, Embree, tinyobjloader or CLI11
 #    header.
 # 3. examples/fixed_rate_loop is configured against the prefix alone (CMAKE_PREFIX_PATH),
@@ -122,7 +122,7 @@ endforeach()
 message(STATUS "ok: installed layout (${config})")
 
 # ---- 2. core headers include no world-layer library ---------------------------------------
-set(core_dirs math model control estimation planning trajectory sim)
+set(core_dirs core math state model control estimation planning trajectory sim)
 set(core_headers "")
 foreach(d IN LISTS core_dirs)
   file(GLOB_RECURSE hs RELATIVE "${prefix}/include" "${prefix}/include/geoflight/${d}/*.hpp" "${prefix}/include/geoflight/${d}/*.h")
