@@ -11,7 +11,7 @@ namespace geoflight::model {
 class Inertia {
  public:
   Inertia() = default;
-  /// `J` must be invertible (QuadrotorParams::validate checks it is symmetric positive definite).
+  /// `J` must be invertible (QuadrotorParams::check tests that it is symmetric positive definite).
   explicit Inertia(const Eigen::Matrix3d& J)
       : J_(J), J_inv_(J.inverse()), diagonal_(J.isDiagonal(0.0)), d_(J.diagonal()), d_inv_(J_inv_.diagonal()) {}
 
