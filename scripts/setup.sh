@@ -10,10 +10,16 @@ GEOFLIGHT_PACKAGES=(
   libtinyobjloader-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   python3 python3-matplotlib python3-numpy python3-yaml
 )
+# The Cortex-M7 firmware test (tests/firmware/run_m7.cmake): the cross toolchain and QEMU.
+# test.sh installs them; demo.sh does not need them.
+GEOFLIGHT_FIRMWARE_PACKAGES=(
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
+)
 
+# geoflight_install_packages [more packages...]: the build's packages and any given, when missing.
 geoflight_install_packages() {
   local missing=()
-  for p in "${GEOFLIGHT_PACKAGES[@]}"; do
+  for p in "${GEOFLIGHT_PACKAGES[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if [ ${#missing[@]} -gt 0 ]; then

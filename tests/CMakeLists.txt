@@ -69,3 +69,11 @@ add_test(NAME install_consumer
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
           -DBUILD_TYPE=$<CONFIG> -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 900 RUN_SERIAL TRUE)
+
+# ---- firmware (tests/firmware/run_m7.cmake, label `firmware`) ------------------------------
+# examples/firmware_m7 cross-built for a Cortex-M7 and flown under QEMU; skipped when the cross
+# toolchain or QEMU is missing (./scripts/test.sh installs them).
+add_test(NAME firmware_m7
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/firmware_m7
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/run_m7.cmake)
+set_tests_properties(firmware_m7 PROPERTIES LABELS firmware TIMEOUT 900 SKIP_REGULAR_EXPRESSION "geoflight-firmware-skip")

@@ -1,0 +1,89 @@
+// The fixed-rate loop example (examples/fixed_rate_loop/hover_and_step.hpp) as Cortex-M7
+// firmware: the same hover and step, with the same pass criterion (final error below 1 cm),
+// built without exceptions, RTTI or heap and run under QEMU's mps2-an500 with semihosting.
+// It also counts the SysTick ticks of each controller-and-allocation cycle and of each
+// estimator update; run with `-icount shift=0` QEMU advances its clock one nanosecond per
+// instruction, so ticks measure instructions (calibrated below), not Cortex-M7 cycles.
+
+#include <cstdint>
+
+#include "firmware_io.hpp"
+#include "hover_and_step.hpp"
+#include "units.hpp"
+
+namespace {
+
+// Ticks between start() and stop(), summed; SysTick counts down and wraps at 2^24.
+struct SysTickTimer {
+  std::uint64_t ticks = 0;
+  long cycles = 0;
+  std::uint32_t t0 = 0;
+  void start() noexcept { t0 = firmware::systick_now(); }
+  void stop() noexcept {
+    ticks += (t0 - firmware::systick_now()) & 0x00FFFFFFu;
+    ++cycles;
+  }
+};
+
+// Instructions per SysTick tick, from 100 000 NOPs (100 x 1000; the loop adds 0.3 %).
+double instructions_per_tick() {
+  SysTickTimer t;
+  t.start();
+  for (int i = 0; i < 100; ++i) asm volatile(".rept 1000\n\tnop\n\t.endr");
+  t.stop();
+  return t.ticks > 0 ? 100000.0 / static_cast<double>(t.ticks) : 0.0;
+}
+
+void report(const char* what, const SysTickTimer& t, double per_tick) {
+  firmware::write(what);
+  firmware::write(": ");
+  firmware::write_int(t.cycles);
+  firmware::write(" cycles, ");
+  firmware::write_int(static_cast<long long>(static_cast<double>(t.ticks) * per_tick / t.cycles + 0.5));
+  firmware::write(" instructions each (QEMU icount)\n");
+}
+
+}  // namespace
+
+int main() {
+  firmware::systick_start();
+  const double per_tick = instructions_per_tick();
+  firmware::write("firmware_m7: calibration ");
+  firmware::write_int(static_cast<long long>(per_tick * 1000.0 + 0.5));
+  firmware::write(" instructions per 1000 SysTick ticks\n");
+
+  SysTickTimer control;
+  const example::HoverAndStepResult r = example::fly_hover_and_step(control);
+  if (r.error) {
+    firmware::write("firmware_m7: refused: ");
+    firmware::write(r.error.where), firmware::write(": "), firmware::write(r.error.field), firmware::write(" ");
+    firmware::write(r.error.message), firmware::write("\n");
+    return 2;
+  }
+  firmware::write("firmware_m7: ");
+  firmware::write_int(r.ticks);
+  firmware::write(" ticks at 1000 Hz, final position error ");
+  firmware::write_int(static_cast<long long>(r.final_error_m * 1e9 + 0.5));
+  firmware::write(" nm, saturated cycles ");
+  firmware::write_int(r.saturated_cycles);
+  firmware::write("\n");
+  report("firmware_m7: controller + allocation", control, per_tick);
+
+  SysTickTimer estimation;
+  const long long estimate_nmg = units::estimate_hover_mass(estimation);  // 1e-9 kg
+  firmware::write("firmware_m7: estimated mass after 2 s of hover ");
+  firmware::write_int(estimate_nmg / 1000000);
+  firmware::write(" g\n");
+  report("firmware_m7: wrench + mass estimator", estimation, per_tick);
+
+  firmware::write("firmware_m7: RAM of the objects (bytes): controller ");
+  firmware::write_int(static_cast<long long>(units::kControllerBytes));
+  firmware::write(", allocator ");
+  firmware::write_int(static_cast<long long>(units::kAllocatorBytes));
+  firmware::write(", wrench estimator ");
+  firmware::write_int(static_cast<long long>(units::kWrenchEstimatorBytes));
+  firmware::write(", mass estimator ");
+  firmware::write_int(static_cast<long long>(units::kMassEstimatorBytes));
+  firmware::write("\n");
+  return r.final_error_m < 0.01 ? 0 : 1;
+}
