@@ -38,7 +38,8 @@ execute_process(
   COMMAND ${found_qemu-system-arm} -machine mps2-an500 -nographic -monitor none -serial none
           -semihosting-config enable=on,target=native -icount shift=0 -kernel "${WORK_DIR}/firmware_m7.elf"
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 300)
-message("${out}${err}")
+set(out "${out}${err}")  # semihosted text arrives on stderr or stdout, by QEMU version
+message("${out}")
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "firmware_m7 under QEMU exited ${rc} (0: final position error below 1 cm)")
 endif()
