@@ -36,7 +36,10 @@ foreach(h IN LISTS core_headers)
   file(CONFIGURE OUTPUT ${tu} CONTENT "#include \"${h}\"\n")
   list(APPEND core_header_sources ${tu})
 endforeach()
-add_library(core_headers_no_exceptions OBJECT ${core_header_sources})
+# The single-precision instantiations of the core (tests/core/float_instantiation_*.cpp) are
+# held to the same flags: a double constant in a float cycle is a -Wdouble-promotion error.
+file(GLOB float_instantiations CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/float_instantiation_*.cpp)
+add_library(core_headers_no_exceptions OBJECT ${core_header_sources} ${float_instantiations})
 target_link_libraries(core_headers_no_exceptions PRIVATE geoflight::core)
 target_compile_options(core_headers_no_exceptions PRIVATE ${core_header_flags} -O0)
 list(LENGTH core_headers n_core_headers)

@@ -80,22 +80,38 @@ struct ControllerParams {
 #endif
 };
 
-/// What one cycle computed, for logging and for the estimator.
-struct ControllerOutput {
-  state::Wrench wrench;                              ///< the command: u_T, tau (body)
-  Eigen::Vector3d e_p = Eigen::Vector3d::Zero();     ///< eq. (9), m (before saturation)
-  Eigen::Vector3d e_v = Eigen::Vector3d::Zero();     ///< eq. (9), m/s
-  Eigen::Vector3d e_R = Eigen::Vector3d::Zero();     ///< eq. (10)
-  Eigen::Vector3d e_omega = Eigen::Vector3d::Zero(); ///< eq. (10), rad/s
-  Eigen::Vector3d F_d = Eigen::Vector3d::Zero();     ///< desired thrust vector -A, world, N
-  Eigen::Matrix3d R_d = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d omega_d = Eigen::Vector3d::Zero();     ///< in the R_d frame, rad/s
-  Eigen::Vector3d omega_dot_d = Eigen::Vector3d::Zero(); ///< in the R_d frame, rad/s^2
+/// What one cycle computed, for logging and for the estimator, in the controller's scalar S.
+template <class S>
+struct ControllerOutputT {
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+  using Matrix3 = Eigen::Matrix<S, 3, 3>;
+  state::WrenchT<S> wrench;                 ///< the command: u_T, tau (body)
+  Vector3 e_p = Vector3::Zero();            ///< eq. (9), m (before saturation)
+  Vector3 e_v = Vector3::Zero();            ///< eq. (9), m/s
+  Vector3 e_R = Vector3::Zero();            ///< eq. (10)
+  Vector3 e_omega = Vector3::Zero();        ///< eq. (10), rad/s
+  Vector3 F_d = Vector3::Zero();            ///< desired thrust vector -A, world, N
+  Matrix3 R_d = Matrix3::Identity();
+  Vector3 omega_d = Vector3::Zero();        ///< in the R_d frame, rad/s
+  Vector3 omega_dot_d = Vector3::Zero();    ///< in the R_d frame, rad/s^2
   std::uint32_t status = kStatusOk;
 };
+using ControllerOutput = ControllerOutputT<double>;
+using ControllerOutputF = ControllerOutputT<float>;
 
-class GeometricController {
+/// The controller in the scalar S of its per-cycle arithmetic: double (GeometricController),
+/// or float (GeometricControllerF) for flight computers with a single-precision FPU. Its
+/// parameters are double either way: they are checked and turned into gains once, in double,
+/// and rounded to S at construction.
+template <class S>
+class GeometricControllerT {
  public:
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+  using Matrix3 = Eigen::Matrix<S, 3, 3>;
+  using State = state::RigidBodyStateT<S>;
+  using Reference = state::FlatReferenceT<S>;
+  using Output = ControllerOutputT<S>;
+
   /// Empty when the controller can be built: nominal.check(), params.check(), and the limits
   /// filled from the rotors leave a thrust range and torque about every axis.
   static ParamError check(const model::QuadrotorParams& nominal, const ControllerParams& params) noexcept {
@@ -108,84 +124,93 @@ class GeometricController {
     return {};
   }
   /// No-throw construction: empty, with `error` set, when check(nominal, params) fails.
-  static std::optional<GeometricController> create(const model::QuadrotorParams& nominal,
-                                                   const ControllerParams& params, ParamError& error) noexcept {
+  static std::optional<GeometricControllerT> create(const model::QuadrotorParams& nominal,
+                                                    const ControllerParams& params, ParamError& error) noexcept {
     error = check(nominal, params);
     if (error) return std::nullopt;
-    return GeometricController(unchecked, nominal, params);
+    return GeometricControllerT(unchecked, nominal, params);
   }
 #if GEOFLIGHT_HAS_EXCEPTIONS
   /// `nominal` is what the controller believes about the vehicle (mass, inertia, gravity).
   /// Throws std::invalid_argument when check(nominal, params) fails.
-  GeometricController(const model::QuadrotorParams& nominal, const ControllerParams& params)
-      : GeometricController(throw_if_error(check(nominal, params)), nominal, params) {}
+  GeometricControllerT(const model::QuadrotorParams& nominal, const ControllerParams& params)
+      : GeometricControllerT(throw_if_error(check(nominal, params)), nominal, params) {}
 #endif
   /// The arguments must pass check(nominal, params).
-  GeometricController(Unchecked, const model::QuadrotorParams& nominal, const ControllerParams& params) noexcept
+  /// Everything is worked out in double and then rounded to S.
+  GeometricControllerT(Unchecked, const model::QuadrotorParams& nominal, const ControllerParams& params) noexcept
       : params_(with_rotor_limits(nominal, params)) {
-    m_ = nominal.mass_kg;
-    inv_m_ = 1.0 / m_;
-    g_ = nominal.gravity_mps2;
-    J_ = model::Inertia(nominal.inertia_kgm2);
-    last_.wrench.u_T_N = std::clamp(m_ * g_, params_.thrust_min_N, params_.thrust_max_N);
+    const double m = nominal.mass_kg, g = nominal.gravity_mps2;
+    m_ = static_cast<S>(m);
+    inv_m_ = static_cast<S>(1.0 / m);
+    g_ = static_cast<S>(g);
+    J_ = model::InertiaT<S>(nominal.inertia_kgm2);
+    last_.wrench.u_T_N = static_cast<S>(std::clamp(m * g, params_.thrust_min_N, params_.thrust_max_N));
     achieved_u_T_ = last_.wrench.u_T_N;
-    tan_max_tilt_ = std::tan(params_.max_tilt_rad);
-    sin_max_tilt_ = std::sin(params_.max_tilt_rad);
-    kp_over_kv_ = params_.gains.K_p.cwiseQuotient(params_.gains.K_v);
-    tau_max_ = params_.torque_max_Nm;
+    const double tan_max_tilt = std::tan(params_.max_tilt_rad);
+    tan_max_tilt_ = static_cast<S>(tan_max_tilt);
+    sin_max_tilt_ = static_cast<S>(std::sin(params_.max_tilt_rad));
+    const GeometricGains& k = params_.gains;
+    K_p_ = k.K_p.cast<S>(), K_v_ = k.K_v.cast<S>(), K_R_ = k.K_R.cast<S>(), K_omega_ = k.K_omega.cast<S>();
+    kp_over_kv_ = k.K_p.cwiseQuotient(k.K_v).cast<S>();
+    tau_max_ = params_.torque_max_Nm.cast<S>();
+    thrust_min_N_ = static_cast<S>(params_.thrust_min_N);
+    thrust_max_N_ = static_cast<S>(params_.thrust_max_N);
+    max_approach_speed_mps_ = static_cast<S>(params_.max_approach_speed_mps);
+    max_velocity_error_mps_ = static_cast<S>(params_.max_velocity_error_mps);
     if (params_.max_approach_accel_mps2 == 0.0) {
-      const double T = params_.thrust_max_N, W = m_ * g_;
-      const double a_up = (T - W) / m_;
-      const double a_h = std::min(g_ * tan_max_tilt_, std::sqrt(std::max(T * T - W * W, 0.0)) / m_);
-      params_.max_approach_accel_mps2 = std::min({a_up, a_h, 0.95 * g_}) / 3.0;
+      const double T = params_.thrust_max_N, W = m * g;
+      const double a_up = (T - W) / m;
+      const double a_h = std::min(g * tan_max_tilt, std::sqrt(std::max(T * T - W * W, 0.0)) / m);
+      params_.max_approach_accel_mps2 = std::min({a_up, a_h, 0.95 * g}) / 3.0;
     }
-    approach_accel_ = params_.max_approach_accel_mps2;
-    four_ab2_ = 4.0 * approach_accel_ * approach_accel_;
+    const double a = params_.max_approach_accel_mps2;
+    approach_accel_ = static_cast<S>(a);
+    four_ab2_ = static_cast<S>(4.0 * a * a);
   }
 
   /// Disturbance compensation (beyond the paper). With m v' = m g e3 - F + f_e, the thrust
   /// vector F_d gains +f_e_hat (world) so that f_e cancels; tau loses tau_e_hat (body).
-  void set_compensation(const Eigen::Vector3d& f_e_hat_N, const Eigen::Vector3d& tau_e_hat_Nm) noexcept {
+  void set_compensation(const Vector3& f_e_hat_N, const Vector3& tau_e_hat_Nm) noexcept {
     if (f_e_hat_N.allFinite() && tau_e_hat_Nm.allFinite()) {
       f_e_hat_ = f_e_hat_N;
       tau_e_hat_ = tau_e_hat_Nm;
     }
   }
   /// Mass adaptation: the mass used by eqs. (11)-(12) from now on.
-  void set_mass(double mass_kg) noexcept {
-    if (std::isfinite(mass_kg) && mass_kg > 0.0) {
+  void set_mass(S mass_kg) noexcept {
+    if (std::isfinite(mass_kg) && mass_kg > S(0)) {
       m_ = mass_kg;
-      inv_m_ = 1.0 / mass_kg;
+      inv_m_ = S(1) / mass_kg;
     }
   }
-  double mass_kg() const noexcept { return m_; }
+  S mass_kg() const noexcept { return m_; }
 
   /// The thrust the actuators actually produce for the last command (for instance the
   /// allocator's AllocationResult::achieved.u_T_N), N: the outer loop's model of the
   /// acceleration (e_p'' in F_d') uses it instead of the commanded u_T. Each inner-loop cycle
   /// resets it to the command, so a loop that never calls this gets the command; non-finite
   /// values are ignored.
-  void set_achieved_thrust(double u_T_N) noexcept {
+  void set_achieved_thrust(S u_T_N) noexcept {
     if (std::isfinite(u_T_N)) achieved_u_T_ = u_T_N;
   }
-  double achieved_thrust_N() const noexcept { return achieved_u_T_; }
+  S achieved_thrust_N() const noexcept { return achieved_u_T_; }
 
   /// Outer loop (eqs. 9, 11, 12, 8): thrust vector, R_d and its feed-forward rates.
-  void update_outer(const state::RigidBodyState& x, const state::FlatReference& ref) noexcept {
+  void update_outer(const State& x, const Reference& ref) noexcept {
     outer(x, ref, state_finite(x));
   }
 
   /// Inner loop (eqs. 10, 11, 13): u_T along the current attitude, and the torque.
-  const ControllerOutput& update_inner(const state::RigidBodyState& x) noexcept { return inner(x, state_finite(x)); }
+  const Output& update_inner(const State& x) noexcept { return inner(x, state_finite(x)); }
 
   /// Attitude mode: the inner loop alone, tracking a given R_d(t) with its rates (in the R_d
   /// frame) and a thrust magnitude u_T along the current z_b.
-  const ControllerOutput& update_attitude(const state::RigidBodyState& x, const Eigen::Matrix3d& R_d,
-                                          const Eigen::Vector3d& omega_d, const Eigen::Vector3d& omega_dot_d,
-                                          double u_T_N) noexcept {
+  const Output& update_attitude(const State& x, const Matrix3& R_d, const Vector3& omega_d,
+                                const Vector3& omega_dot_d, S u_T_N) noexcept {
     outer_status_ = kStatusOk;
     if (R_d.allFinite() && omega_d.allFinite() && omega_dot_d.allFinite() && std::isfinite(u_T_N)) {
-      set_attitude_target(math::project_to_so3(R_d), omega_d, omega_dot_d);
+      set_attitude_target(math::project_to_so3<S>(R_d), omega_d, omega_dot_d);
       last_.F_d = u_T_N * last_.R_d.col(2);
     } else {
       outer_status_ |= kStatusNonfiniteReference;
@@ -194,13 +219,13 @@ class GeometricController {
   }
 
   /// Both loops in one call, for a controller run at a single rate.
-  const ControllerOutput& update(const state::RigidBodyState& x, const state::FlatReference& ref) noexcept {
+  const Output& update(const State& x, const Reference& ref) noexcept {
     const bool valid = state_finite(x);
     outer(x, ref, valid);
     return inner(x, valid);
   }
 
-  const ControllerOutput& output() const noexcept { return last_; }
+  const Output& output() const noexcept { return last_; }
   const ControllerParams& params() const noexcept { return params_; }
 
  private:
@@ -224,51 +249,50 @@ class GeometricController {
     return params;
   }
 
-  void outer(const state::RigidBodyState& x, const state::FlatReference& ref_in, bool state_valid) noexcept {
+  void outer(const State& x, const Reference& ref_in, bool state_valid) noexcept {
     outer_status_ = kStatusOk;
     if (!state_valid) {
       outer_status_ |= kStatusNonfiniteState;
       return;  // keep the last F_d and R_d
     }
-    const state::FlatReference& ref = checked_reference(x, ref_in);
+    const Reference& ref = checked_reference(x, ref_in);
 
-    Eigen::Vector3d e_p = x.p - ref.p;
-    Eigen::Vector3d e_v = x.v - ref.v;
+    Vector3 e_p = x.p - ref.p;
+    Vector3 e_v = x.v - ref.v;
     last_.e_p = e_p;
     last_.e_v = e_v;
-    const GeometricGains& k = params_.gains;
     // r = K_v^-1 K_p e_p: the speed at which the position term alone would fly home. Its
     // length is at most max_approach_speed_mps and sqrt(2 a |e_p|), the speed from which the
     // deceleration a stops at the set-point: without that braking profile, Table III gains on
     // the ArDrone reached the set-point at 4 m/s, could not turn to brake within the rotors'
     // torque and kept a limit cycle (docs/equations.md, "The controller at its limits").
-    Eigen::Vector3d r = kp_over_kv_.cwiseProduct(e_p);
-    Eigen::Vector3d dr = kp_over_kv_.cwiseProduct(e_v);
-    const double r2 = r.squaredNorm(), ep2 = e_p.squaredNorm();
-    const double v_max = params_.max_approach_speed_mps;
+    Vector3 r = kp_over_kv_.cwiseProduct(e_p);
+    Vector3 dr = kp_over_kv_.cwiseProduct(e_v);
+    const S r2 = r.squaredNorm(), ep2 = e_p.squaredNorm();
+    const S v_max = max_approach_speed_mps_;
     if (r2 > v_max * v_max || r2 * r2 > four_ab2_ * ep2) {
-      const double r_norm = std::sqrt(r2);
-      const Eigen::Vector3d n = r / r_norm;
-      const double ep_norm = std::sqrt(ep2);
-      const double v_brake = std::sqrt(2.0 * approach_accel_ * ep_norm);
-      double speed = v_max, dspeed = 0.0;
+      const S r_norm = std::sqrt(r2);
+      const Vector3 n = r / r_norm;
+      const S ep_norm = std::sqrt(ep2);
+      const S v_brake = std::sqrt(S(2) * approach_accel_ * ep_norm);
+      S speed = v_max, dspeed = S(0);
       if (v_brake < v_max) {
         speed = v_brake;
         dspeed = approach_accel_ * e_p.dot(e_v) / (ep_norm * v_brake);
       }
-      const double scale = speed / r_norm;
+      const S scale = speed / r_norm;
       dr = scale * (dr - n * n.dot(dr)) + dspeed * n;
       r *= scale;
       outer_status_ |= kStatusPositionErrorSaturated;
     }
-    if (e_v.squaredNorm() > params_.max_velocity_error_mps * params_.max_velocity_error_mps) {
-      e_v *= params_.max_velocity_error_mps / e_v.norm();
+    if (e_v.squaredNorm() > max_velocity_error_mps_ * max_velocity_error_mps_) {
+      e_v *= max_velocity_error_mps_ / e_v.norm();
       outer_status_ |= kStatusVelocityErrorSaturated;
     }
     // F_d = -A (eq. 11-12), with the estimated external force compensated.
     // The forces that do not depend on the errors: m g e3 - m a_d + f_e_hat.
-    const Eigen::Vector3d G = Eigen::Vector3d(f_e_hat_.x(), f_e_hat_.y(), f_e_hat_.z() + m_ * g_) - m_ * ref.a;
-    Eigen::Vector3d F = k.K_v.cwiseProduct(r + e_v) + G;
+    const Vector3 G = Vector3(f_e_hat_.x(), f_e_hat_.y(), f_e_hat_.z() + m_ * g_) - m_ * ref.a;
+    Vector3 F = K_v_.cwiseProduct(r + e_v) + G;
     // Its derivatives for omega_d: the acceleration error comes from the model with the last
     // thrust command; the second derivative keeps the reference snap and the K_p term.
     if (!math::all_finite(F)) {  // overflow from an absurd (if finite) state or reference
@@ -277,23 +301,22 @@ class GeometricController {
     }
     // e_p'' = v' - a_d with m v' = m g e3 - u_T R e3 + f_e_hat, u_T the thrust achieved last
     // cycle (the command when the loop did not report it).
-    const Eigen::Vector3d dde_p = (G - achieved_u_T_ * x.R.col(2)) * inv_m_;
-    Eigen::Vector3d dF = k.K_v.cwiseProduct(dr + dde_p) - m_ * ref.j;
-    Eigen::Vector3d ddF = (outer_status_ & kStatusPositionErrorSaturated ? Eigen::Vector3d::Zero()
-                                                                          : Eigen::Vector3d(k.K_p.cwiseProduct(dde_p))) -
-                          m_ * ref.s;
+    const Vector3 dde_p = (G - achieved_u_T_ * x.R.col(2)) * inv_m_;
+    Vector3 dF = K_v_.cwiseProduct(dr + dde_p) - m_ * ref.j;
+    Vector3 ddF = (outer_status_ & kStatusPositionErrorSaturated ? Vector3::Zero() : Vector3(K_p_.cwiseProduct(dde_p))) -
+                  m_ * ref.s;
 
     // Tilt guard: z_b,d within max_tilt of e3 and never pointing the thrust downward. The
     // vertical part is kept (it holds altitude); the horizontal part is shortened.
-    const double min_vertical = 0.05 * m_ * g_;
+    const S min_vertical = S(0.05) * m_ * g_;
     if (F.z() < min_vertical) {
       F.z() = min_vertical;
       outer_status_ |= kStatusTiltLimited;
     }
-    const double max_horizontal = F.z() * tan_max_tilt_;
-    const double horizontal2 = F.head<2>().squaredNorm();
+    const S max_horizontal = F.z() * tan_max_tilt_;
+    const S horizontal2 = F.template head<2>().squaredNorm();
     if (horizontal2 > max_horizontal * max_horizontal) {
-      F.head<2>() *= max_horizontal / std::sqrt(horizontal2);
+      F.template head<2>() *= max_horizontal / std::sqrt(horizontal2);
       outer_status_ |= kStatusTiltLimited;
     }
     if (outer_status_ & kStatusTiltLimited) {
@@ -311,17 +334,17 @@ class GeometricController {
     // is needed (a vehicle that has sunk asks for a large vertical part and would fly on into
     // an obstacle); keeping the horizontal part before the weight share would trade altitude
     // for it without bound. With thrust_max_N = +inf the test is false and nothing is done.
-    const double T = params_.thrust_max_N;
+    const S T = thrust_max_N_;
     if (F.squaredNorm() > T * T) {
-      const double hold = std::min(std::min(F.z(), std::max(G.z(), min_vertical)), T);
-      const double h_room = std::min(std::sqrt(T * T - hold * hold), T * sin_max_tilt_);
-      const double h2 = F.head<2>().squaredNorm();
-      double h = std::sqrt(h2);
+      const S hold = std::min(std::min(F.z(), std::max(G.z(), min_vertical)), T);
+      const S h_room = std::min(std::sqrt(T * T - hold * hold), T * sin_max_tilt_);
+      const S h2 = F.template head<2>().squaredNorm();
+      S h = std::sqrt(h2);
       if (h > h_room) {
-        F.head<2>() *= h_room / h;
+        F.template head<2>() *= h_room / h;
         h = h_room;
       }
-      F.z() = std::min(F.z(), std::sqrt(std::max(T * T - h * h, 0.0)));
+      F.z() = std::min(F.z(), std::sqrt(std::max(T * T - h * h, S(0))));
       dF.setZero();
       ddF.setZero();
       outer_status_ |= kStatusThrustClamped;
@@ -336,13 +359,13 @@ class GeometricController {
     }
     heading_.rate_radps = ref.yaw_rate;
     heading_.acc_radps2 = ref.yaw_acc;
-    DesiredAttitude att = desired_attitude(F, dF, ddF, heading_, last_.R_d.col(0));
+    DesiredAttitudeT<S> att = desired_attitude<S>(F, dF, ddF, heading_, Vector3(last_.R_d.col(0)));
     if (!att.finite) {
       // Only the rates can overflow (from absurd F_d', F_d''): F_d is finite, points up and is
       // at most thrust_max_N long, so R_d without its feed-forward is still a good target.
       outer_status_ |= kStatusNonfiniteReference;
-      const Heading still{heading_.cos_psi, heading_.sin_psi, 0.0, 0.0};
-      att = desired_attitude(F, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), still, last_.R_d.col(0));
+      const HeadingT<S> still{heading_.cos_psi, heading_.sin_psi, S(0), S(0)};
+      att = desired_attitude<S>(F, Vector3::Zero(), Vector3::Zero(), still, Vector3(last_.R_d.col(0)));
       if (!att.finite) return;  // keep the last R_d (not reached with the guards above)
     }
     if (att.heading_singular) outer_status_ |= kStatusHeadingSingular;
@@ -351,8 +374,7 @@ class GeometricController {
 
   /// The inner loop's target: R_d with its rates (R_d frame), and the rates in the world
   /// frame, which is how the inner loop reads them.
-  void set_attitude_target(const Eigen::Matrix3d& R_d, const Eigen::Vector3d& omega_d,
-                           const Eigen::Vector3d& omega_dot_d) noexcept {
+  void set_attitude_target(const Matrix3& R_d, const Vector3& omega_d, const Vector3& omega_dot_d) noexcept {
     last_.R_d = R_d;
     last_.omega_d = omega_d;
     last_.omega_dot_d = omega_dot_d;
@@ -360,31 +382,30 @@ class GeometricController {
     omega_dot_d_world_ = R_d * omega_dot_d;
   }
 
-  const ControllerOutput& inner(const state::RigidBodyState& x, bool state_valid) noexcept {
+  const Output& inner(const State& x, bool state_valid) noexcept {
     std::uint32_t status = outer_status_;
     if (!state_valid) {
       last_.status = status | kStatusNonfiniteState;
       return last_;  // hold the last finite command
     }
-    const Eigen::Matrix3d& R = x.R;
-    const Eigen::Matrix3d& Rd = last_.R_d;
+    const Matrix3& R = x.R;
+    const Matrix3& Rd = last_.R_d;
     // e_R = (R_d^T R - R^T R_d)^vee / 2 needs only the off-diagonal products r_i . d_j of the
     // columns of R and R_d, and R^T R_d omega_d = R^T (R_d omega_d) with R_d omega_d (world) from
     // the outer loop: R^T R_d itself is never formed (storing it and reading it back as packets
     // stalled the store buffer).
     const auto r0 = R.col(0), r1 = R.col(1), r2 = R.col(2), d0 = Rd.col(0), d1 = Rd.col(1), d2 = Rd.col(2);
-    const Eigen::Vector3d e_R = 0.5 * Eigen::Vector3d(r1.dot(d2) - r2.dot(d1), r2.dot(d0) - r0.dot(d2), r0.dot(d1) - r1.dot(d0));
-    const Eigen::Vector3d omega_d_body = R.transpose() * omega_d_world_;
-    const Eigen::Vector3d e_omega = x.omega - omega_d_body;
-    const GeometricGains& k = params_.gains;
+    const Vector3 e_R = S(0.5) * Vector3(r1.dot(d2) - r2.dot(d1), r2.dot(d0) - r0.dot(d2), r0.dot(d1) - r1.dot(d0));
+    const Vector3 omega_d_body = R.transpose() * omega_d_world_;
+    const Vector3 e_omega = x.omega - omega_d_body;
     // Eq. (13): -K_R e_R - K_omega e_omega + omega x J omega - J (S(omega) R^T R_d omega_d -
     // R^T R_d omega_dot_d).
-    const Eigen::Vector3d ff = x.omega.cross(omega_d_body) - R.transpose() * omega_dot_d_world_;
-    Eigen::Vector3d tau = -k.K_R.cwiseProduct(e_R) - k.K_omega.cwiseProduct(e_omega) + x.omega.cross(J_.times(x.omega)) -
-                          J_.times(ff) - tau_e_hat_;
-    double u_T = last_.F_d.dot(R.col(2));
-    if (!(u_T >= params_.thrust_min_N && u_T <= params_.thrust_max_N)) {
-      u_T = std::clamp(std::isfinite(u_T) ? u_T : params_.thrust_min_N, params_.thrust_min_N, params_.thrust_max_N);
+    const Vector3 ff = x.omega.cross(omega_d_body) - R.transpose() * omega_dot_d_world_;
+    Vector3 tau = -K_R_.cwiseProduct(e_R) - K_omega_.cwiseProduct(e_omega) + x.omega.cross(J_.times(x.omega)) -
+                  J_.times(ff) - tau_e_hat_;
+    S u_T = last_.F_d.dot(R.col(2));
+    if (!(u_T >= thrust_min_N_ && u_T <= thrust_max_N_)) {
+      u_T = std::clamp(std::isfinite(u_T) ? u_T : thrust_min_N_, thrust_min_N_, thrust_max_N_);
       status |= kStatusThrustClamped;
     }
     if (!math::all_finite(tau)) {
@@ -401,27 +422,26 @@ class GeometricController {
     return last_;
   }
   /// Finite, and R a rotation: anything else is a corrupted state, not a flight condition.
-  static bool state_finite(const state::RigidBodyState& x) noexcept {
+  static bool state_finite(const State& x) noexcept {
     if (!math::all_finite(((x.p + x.v) + (x.R.col(0) + x.R.col(1))) + (x.R.col(2) + x.omega))) return false;
     // R is a rotation when c0 and c1 are orthonormal and c2 = c0 x c1 (which also rules out a
     // reflection). Near SO(3), ||R^T R - I||_F^2 is at most ~17 times the sum of the squared
     // residuals (6.2 at worst over 1e6 random perturbations), so below 1e-8 ||R^T R - I||_F <
     // 4e-4; this is cheaper than the six Gram products.
     const auto c0 = x.R.col(0), c1 = x.R.col(1), c2 = x.R.col(2);
-    const double d0 = c0.squaredNorm() - 1.0, d1 = c1.squaredNorm() - 1.0, o01 = c0.dot(c1);
-    const double e2 = (d0 * d0 + d1 * d1) + (2.0 * o01 * o01 + (c0.cross(c1) - c2).squaredNorm());
-    return e2 < 1e-8;
+    const S d0 = c0.squaredNorm() - S(1), d1 = c1.squaredNorm() - S(1), o01 = c0.dot(c1);
+    const S e2 = (d0 * d0 + d1 * d1) + (S(2) * o01 * o01 + (c0.cross(c1) - c2).squaredNorm());
+    return e2 < S(1e-8);
   }
 
-  static bool reference_finite(const state::FlatReference& r) noexcept {
-    return math::all_finite(((r.p + r.v) + (r.a + r.j)) + (r.s + Eigen::Vector3d(r.yaw, r.yaw_rate, r.yaw_acc)));
+  static bool reference_finite(const Reference& r) noexcept {
+    return math::all_finite(((r.p + r.v) + (r.a + r.j)) + (r.s + Vector3(r.yaw, r.yaw_rate, r.yaw_acc)));
   }
 
   /// The reference to use this cycle: the given one when finite, else a position hold at the
   /// last finite reference position and heading (or, before any, at the current ones). A hold,
   /// not the last reference itself: its velocity and acceleration no longer belong to any path.
-  const state::FlatReference& checked_reference(const state::RigidBodyState& x,
-                                                     const state::FlatReference& ref) noexcept {
+  const Reference& checked_reference(const State& x, const Reference& ref) noexcept {
     if (reference_finite(ref)) {
       hold_.p = ref.p;
       hold_.yaw = ref.yaw;
@@ -440,32 +460,38 @@ class GeometricController {
   /// Roll/pitch torque scaled along its own direction into the box |tau_x| <= tau_max_x,
   /// |tau_y| <= tau_max_y (a per-axis clamp would turn it: a demand that mostly rolls would
   /// come out as a diagonal); yaw clamped on its own. +inf limits leave tau as it is.
-  Eigen::Vector3d limit_torque(const Eigen::Vector3d& tau) const noexcept {
-    const double ax = std::abs(tau.x()), ay = std::abs(tau.y());
-    double s = 1.0;
+  Vector3 limit_torque(const Vector3& tau) const noexcept {
+    const S ax = std::abs(tau.x()), ay = std::abs(tau.y());
+    S s = S(1);
     if (ax > tau_max_.x()) s = tau_max_.x() / ax;
     if (ay * s > tau_max_.y()) s = tau_max_.y() / ay;
-    return Eigen::Vector3d(s * tau.x(), s * tau.y(), std::clamp(tau.z(), -tau_max_.z(), tau_max_.z()));
+    return Vector3(s * tau.x(), s * tau.y(), std::clamp(tau.z(), -tau_max_.z(), tau_max_.z()));
   }
 
-  ControllerParams params_;
-  double m_ = 1.0, inv_m_ = 1.0, g_ = 9.81;
-  model::Inertia J_;
-  Eigen::Vector3d f_e_hat_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d tau_e_hat_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d tau_max_ = Eigen::Vector3d::Zero();
-  double tan_max_tilt_ = 1.0, sin_max_tilt_ = 0.8;
-  double approach_accel_ = 1.0, four_ab2_ = 4.0;
-  double achieved_u_T_ = 0.0;  ///< the thrust the actuators gave for the last command, N
-  Eigen::Vector3d kp_over_kv_ = Eigen::Vector3d::Ones();  ///< K_v^-1 K_p, for the approach-speed saturation
-  ControllerOutput last_;
-  Eigen::Vector3d omega_d_world_ = Eigen::Vector3d::Zero();      ///< R_d omega_d, set with last_.R_d
-  Eigen::Vector3d omega_dot_d_world_ = Eigen::Vector3d::Zero();  ///< R_d omega_dot_d, likewise
-  state::FlatReference hold_{};  ///< only p and yaw are ever set: the rest stays zero
+  ControllerParams params_;  ///< in double, with the limits filled from the rotors
+  // The parameters the cycle reads, in S.
+  Vector3 K_p_ = Vector3::Ones(), K_v_ = Vector3::Ones(), K_R_ = Vector3::Ones(), K_omega_ = Vector3::Ones();
+  S thrust_min_N_ = S(0), thrust_max_N_ = S(0), max_approach_speed_mps_ = S(1), max_velocity_error_mps_ = S(1);
+  S m_ = S(1), inv_m_ = S(1), g_ = S(9.81);
+  model::InertiaT<S> J_;
+  Vector3 f_e_hat_ = Vector3::Zero();
+  Vector3 tau_e_hat_ = Vector3::Zero();
+  Vector3 tau_max_ = Vector3::Zero();
+  S tan_max_tilt_ = S(1), sin_max_tilt_ = S(0.8);
+  S approach_accel_ = S(1), four_ab2_ = S(4);
+  S achieved_u_T_ = S(0);  ///< the thrust the actuators gave for the last command, N
+  Vector3 kp_over_kv_ = Vector3::Ones();  ///< K_v^-1 K_p, for the approach-speed saturation
+  Output last_;
+  Vector3 omega_d_world_ = Vector3::Zero();      ///< R_d omega_d, set with last_.R_d
+  Vector3 omega_dot_d_world_ = Vector3::Zero();  ///< R_d omega_dot_d, likewise
+  Reference hold_{};  ///< only p and yaw are ever set: the rest stays zero
   bool have_hold_ = false;
-  double psi_ = 0.0;  ///< the heading whose cosine and sine heading_ holds
-  Heading heading_{};
+  S psi_ = S(0);  ///< the heading whose cosine and sine heading_ holds
+  HeadingT<S> heading_{};
   std::uint32_t outer_status_ = kStatusOk;
 };
+
+using GeometricController = GeometricControllerT<double>;
+using GeometricControllerF = GeometricControllerT<float>;
 
 }  // namespace geoflight::control

@@ -67,12 +67,19 @@ inline Eigen::Vector3d log_so3(const Eigen::Matrix3d& R) noexcept {
 /// Closest rotation in the Frobenius norm (polar factor) for a matrix already near SO(3),
 /// by Bjorck-Bowie iteration R <- R (3 I - R^T R) / 2. Converges quadratically: two
 /// iterations take an orthogonality defect of 1e-6 to round-off. Used after every RK4 step.
-inline Eigen::Matrix3d project_to_so3(const Eigen::Matrix3d& R, int iterations = 2) noexcept {
-  Eigen::Matrix3d Q = R;
+/// In the scalar S of R (a float controller projects its own R_d).
+template <class S>
+Eigen::Matrix<S, 3, 3> project_to_so3(const Eigen::Matrix<S, 3, 3>& R, int iterations = 2) noexcept {
+  using Matrix3 = Eigen::Matrix<S, 3, 3>;
+  Matrix3 Q = R;
   for (int i = 0; i < iterations; ++i) {
-    Q = 0.5 * Q * (3.0 * Eigen::Matrix3d::Identity() - Q.transpose() * Q);
+    Q = S(0.5) * Q * (S(3) * Matrix3::Identity() - Q.transpose() * Q);
   }
   return Q;
+}
+/// Double, for any Eigen expression that converts to a 3x3 double matrix.
+inline Eigen::Matrix3d project_to_so3(const Eigen::Matrix3d& R, int iterations = 2) noexcept {
+  return project_to_so3<double>(R, iterations);
 }
 
 /// ||R^T R - I||_F: how far a matrix is from being orthogonal.
@@ -95,6 +102,10 @@ inline Eigen::Matrix3d rotation_from_euler(double phi, double theta, double psi)
 }
 
 /// Yaw angle psi of a body-to-world rotation (heading of x_b projected on the ground plane).
-inline double yaw_of(const Eigen::Matrix3d& R) noexcept { return std::atan2(R(1, 0), R(0, 0)); }
+template <class S>
+S yaw_of(const Eigen::Matrix<S, 3, 3>& R) noexcept {
+  return std::atan2(R(1, 0), R(0, 0));
+}
+inline double yaw_of(const Eigen::Matrix3d& R) noexcept { return yaw_of<double>(R); }
 
 }  // namespace geoflight::math

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 
 #include "geoflight/math/finite.hpp"
@@ -22,10 +23,12 @@ namespace geoflight::model {
 
 using state::Wrench;
 
-struct AllocationResult {
-  RotorVector speed_radps = RotorVector::Zero();  ///< commanded rotor speeds, within limits
-  Wrench achieved;                                ///< the wrench those speeds produce
-  Wrench unallocated;                             ///< demanded minus achieved
+/// In the scalar S of the allocator that computed it.
+template <class S>
+struct AllocationResultT {
+  RotorVectorT<S> speed_radps = RotorVectorT<S>::Zero();  ///< commanded rotor speeds, within limits
+  state::WrenchT<S> achieved;                             ///< the wrench those speeds produce
+  state::WrenchT<S> unallocated;                          ///< demanded minus achieved
   std::uint8_t saturated_rotors = 0;  ///< bit i set: rotor i sits at its min or max speed
   bool thrust_limited = false;
   bool roll_pitch_limited = false;
@@ -33,9 +36,20 @@ struct AllocationResult {
   bool demand_nonfinite = false;  ///< a non-finite demand component was replaced by zero
   bool saturated() const noexcept { return thrust_limited || roll_pitch_limited || yaw_limited; }
 };
+using AllocationResult = AllocationResultT<double>;
+using AllocationResultF = AllocationResultT<float>;
 
-class Allocator {
+/// The allocation in the scalar S of its per-cycle arithmetic (double: Allocator, float:
+/// AllocatorF). The matrices are worked out in double from QuadrotorParams and rounded to S.
+template <class S>
+class AllocatorT {
  public:
+  using RotorVector = RotorVectorT<S>;
+  using Vector4 = Eigen::Matrix<S, 4, 1>;
+  using Matrix4 = Eigen::Matrix<S, 4, 4>;
+  using Wrench = state::WrenchT<S>;
+  using Result = AllocationResultT<S>;
+
   /// Empty when `p` can be allocated for: p.check(), and every rotor carries a share of a
   /// pure thrust demand.
   static ParamError check(const QuadrotorParams& p) noexcept {
@@ -45,37 +59,42 @@ class Allocator {
     return {};
   }
   /// No-throw construction: empty, with `error` set, when check(p) fails.
-  static std::optional<Allocator> create(const QuadrotorParams& p, ParamError& error) noexcept {
+  static std::optional<AllocatorT> create(const QuadrotorParams& p, ParamError& error) noexcept {
     error = check(p);
     if (error) return std::nullopt;
-    return Allocator(unchecked, p);
+    return AllocatorT(unchecked, p);
   }
 #if GEOFLIGHT_HAS_EXCEPTIONS
   /// Throws std::invalid_argument when check(p) fails.
-  explicit Allocator(const QuadrotorParams& p) : Allocator(throw_if_error(check(p)), p) {}
+  explicit AllocatorT(const QuadrotorParams& p) : AllocatorT(throw_if_error(check(p)), p) {}
 #endif
   /// `p` must pass check(p).
-  Allocator(Unchecked, const QuadrotorParams& p) noexcept {
-    A_ = allocation_matrix(p);
-    const Eigen::Matrix4d A_inv = A_.inverse();  // columns tau_x, tau_y, tau_z, u_T
-    inverse_ << A_inv.col(3), A_inv.leftCols<3>();
+  AllocatorT(Unchecked, const QuadrotorParams& p) noexcept {
+    const Eigen::Matrix4d A = allocation_matrix(p);
+    A_ = A.cast<S>();
+    const Eigen::Matrix4d A_inv = A.inverse();  // columns tau_x, tau_y, tau_z, u_T
+    Eigen::Matrix4d inverse;
+    inverse << A_inv.col(3), A_inv.leftCols<3>();
+    inverse_ = inverse.cast<S>();
     for (int i = 0; i < kRotors; ++i) {
-      w2_min_(i) = p.rotors[i].speed_min_radps * p.rotors[i].speed_min_radps;
-      w2_max_(i) = p.rotors[i].speed_max_radps * p.rotors[i].speed_max_radps;
+      w2_min_(i) = static_cast<S>(p.rotors[i].speed_min_radps * p.rotors[i].speed_min_radps);
+      w2_max_(i) = static_cast<S>(p.rotors[i].speed_max_radps * p.rotors[i].speed_max_radps);
     }
     // The inverse map's round-off scales with w2_max (a tolerance relative to w2_min would be
     // none at all for rotors that may stop). A demand within it of a limit is feasible (the
     // wrench of speeds at their limits must map back to them), and such a rotor is "at the limit".
-    const RotorVector tol = 1e-9 * w2_max_;
+    // 1e-9 in double; in float, 64 ulp (w2 ~ 4e5 there carries about 0.03 of round-off).
+    const S tol_rel = std::max(S(1e-9), S(64) * std::numeric_limits<S>::epsilon());
+    const RotorVector tol = tol_rel * w2_max_;
     w2_ok_lo_ = w2_min_ - tol;
     w2_ok_hi_ = w2_max_ + tol;
-    at_limit_ = 2.0 * tol;  // headroom within [w2_min + tol, w2_max - tol]
+    at_limit_ = S(2) * tol;  // headroom within [w2_min + tol, w2_max - tol]
     per_newton_ = inverse_.col(0);  // all > 0 (check)
     // Thrust range reachable with zero torque: every rotor's w^2 = u_T * per_newton_ in range.
-    thrust_min_N_ = 0.0;
-    thrust_max_N_ = INFINITY;
+    thrust_min_N_ = S(0);
+    thrust_max_N_ = std::numeric_limits<S>::infinity();
     for (int i = 0; i < kRotors; ++i) {
-      if (per_newton_(i) > 0.0) {
+      if (per_newton_(i) > S(0)) {
         thrust_min_N_ = std::max(thrust_min_N_, w2_min_(i) / per_newton_(i));
         thrust_max_N_ = std::min(thrust_max_N_, w2_max_(i) / per_newton_(i));
       }
@@ -83,17 +102,17 @@ class Allocator {
   }
 
   /// Wrench -> rotor speeds. Exact when feasible; otherwise thrust, then roll/pitch, then yaw.
-  AllocationResult allocate(const Wrench& demand) const noexcept {
+  Result allocate(const Wrench& demand) const noexcept {
     // The demand in the Wrench's own order [u_T; tau], so that it is read as the four numbers
     // the controller has just stored (a packet load across them cannot be store-forwarded).
-    const Eigen::Vector4d u_tau(demand.u_T_N, demand.tau_Nm.x(), demand.tau_Nm.y(), demand.tau_Nm.z());
+    const Vector4 u_tau(demand.u_T_N, demand.tau_Nm.x(), demand.tau_Nm.y(), demand.tau_Nm.z());
     const RotorVector w2 = inverse_ * u_tau;
     // Feasible when every rotor is in range. A comparison with a NaN is false, and a NaN or an
     // Inf in the demand makes every w2 NaN or infinite (Inf * 0 is NaN): such demands fail here.
     const RotorVector room = headroom(w2, w2_ok_lo_, w2_ok_hi_);
     if (all_nonnegative(room)) {
       // Exact, nothing lost: the common case, with no forward map.
-      AllocationResult out{w2.cwiseMax(w2_min_).cwiseMin(w2_max_).cwiseSqrt(), demand, Wrench{}, 0};
+      Result out{w2.cwiseMax(w2_min_).cwiseMin(w2_max_).cwiseSqrt(), demand, Wrench{}, 0};
       if (!all_above(room, at_limit_)) mark_saturated(room, out);
       return out;
     }
@@ -102,22 +121,22 @@ class Allocator {
 
   /// Eq. (4) forward: rotor speeds -> wrench.
   Wrench wrench_from_speeds(const RotorVector& w) const noexcept {
-    const Eigen::Vector4d y = A_ * w.cwiseAbs2();
-    return Wrench{y(3), y.head<3>()};
+    const Vector4 y = A_ * w.cwiseAbs2();
+    return Wrench{y(3), y.template head<3>()};
   }
 
-  const Eigen::Matrix4d& matrix() const noexcept { return A_; }
-  double thrust_min_N() const noexcept { return thrust_min_N_; }
-  double thrust_max_N() const noexcept { return thrust_max_N_; }
+  const Matrix4& matrix() const noexcept { return A_; }
+  S thrust_min_N() const noexcept { return thrust_min_N_; }
+  S thrust_max_N() const noexcept { return thrust_max_N_; }
 
  private:
   /// The rest of allocate(): a non-finite or an infeasible demand. Out of line, so that the
   /// common path above is not compiled around this one's registers and spills (-11 ns a step).
-  [[gnu::noinline]] AllocationResult allocate_limited(const Wrench& demand) const noexcept {
-    AllocationResult out;
-    Eigen::Vector4d u_tau(demand.u_T_N, demand.tau_Nm.x(), demand.tau_Nm.y(), demand.tau_Nm.z());
+  [[gnu::noinline]] Result allocate_limited(const Wrench& demand) const noexcept {
+    Result out;
+    Vector4 u_tau(demand.u_T_N, demand.tau_Nm.x(), demand.tau_Nm.y(), demand.tau_Nm.z());
     if (!math::all_finite(u_tau)) out.demand_nonfinite = replace_nonfinite(u_tau);  // (or an overflowing sum)
-    const Wrench d{u_tau(0), u_tau.tail<3>()};
+    const Wrench d{u_tau(0), u_tau.template tail<3>()};
     RotorVector w2 = inverse_ * u_tau;
     const RotorVector room = headroom(w2, w2_ok_lo_, w2_ok_hi_);
     if (all_nonnegative(room)) {  // feasible once the non-finite part is dropped
@@ -129,16 +148,16 @@ class Allocator {
     const RotorVector d_rp = inverse_.col(1) * d.tau_Nm.x() + inverse_.col(2) * d.tau_Nm.y();
     const RotorVector d_y = inverse_.col(3) * d.tau_Nm.z();
     // 1. Roll/pitch: the largest fraction s for which some total thrust keeps every rotor in range.
-    double u_lo = 0.0, u_hi = 0.0;
-    const double s = roll_pitch_fraction(d_rp, u_lo, u_hi);
+    S u_lo = S(0), u_hi = S(0);
+    const S s = roll_pitch_fraction(d_rp, u_lo, u_hi);
     // 2. Thrust: the feasible value nearest the demand.
-    const double u = std::clamp(d.u_T_N, u_lo, u_hi);
+    const S u = std::clamp(d.u_T_N, u_lo, u_hi);
     // 3. Yaw: what authority is left.
     const RotorVector x = u * per_newton_ + s * d_rp;
-    const double y = feasible_fraction(x, d_y);
-    out.roll_pitch_limited = s < 1.0 && (d.tau_Nm.x() != 0.0 || d.tau_Nm.y() != 0.0);
+    const S y = feasible_fraction(x, d_y);
+    out.roll_pitch_limited = s < S(1) && (d.tau_Nm.x() != S(0) || d.tau_Nm.y() != S(0));
     out.thrust_limited = u != d.u_T_N;
-    out.yaw_limited = y < 1.0 && d.tau_Nm.z() != 0.0;
+    out.yaw_limited = y < S(1) && d.tau_Nm.z() != S(0);
     w2 = x + y * d_y;
     if (!w2.allFinite()) {  // overflow from an absurd demand: thrust alone
       w2 = std::clamp(d.u_T_N, thrust_min_N_, thrust_max_N_) * per_newton_;
@@ -154,14 +173,14 @@ class Allocator {
   }
 
   /// Rotor i is at a limit when its headroom inside the feasible range is at most at_limit_.
-  void mark_saturated(const RotorVector& room, AllocationResult& out) const noexcept {
+  void mark_saturated(const RotorVector& room, Result& out) const noexcept {
     unsigned bits = 0;
     for (int i = 0; i < kRotors; ++i) bits |= static_cast<unsigned>(room(i) <= at_limit_(i)) << i;
     out.saturated_rotors = static_cast<std::uint8_t>(bits);
   }
 
   static bool all_nonnegative(const RotorVector& v) noexcept {
-    return (v(0) >= 0.0) & (v(1) >= 0.0) & (v(2) >= 0.0) & (v(3) >= 0.0);  // no early exits
+    return (v(0) >= S(0)) & (v(1) >= S(0)) & (v(2) >= S(0)) & (v(3) >= S(0));  // no early exits
   }
   static bool all_above(const RotorVector& v, const RotorVector& t) noexcept {
     return (v(0) > t(0)) & (v(1) > t(1)) & (v(2) > t(2)) & (v(3) > t(3));
@@ -174,11 +193,11 @@ class Allocator {
 
   /// Replaces each non-finite component by zero; true when there was one (false when only
   /// their sum overflowed).
-  static bool replace_nonfinite(Eigen::Vector4d& v) noexcept {
+  static bool replace_nonfinite(Vector4& v) noexcept {
     bool any = false;
     for (int k = 0; k < 4; ++k) {
       if (!std::isfinite(v(k))) {
-        v(k) = 0.0;
+        v(k) = S(0);
         any = true;
       }
     }
@@ -188,43 +207,46 @@ class Allocator {
   /// Largest s in [0, 1] such that some thrust u puts w2_min <= u c + s d <= w2_max (c =
   /// per_newton_ > 0), with the interval [u_lo, u_hi] of such thrusts at that s. Exact: each
   /// rotor bounds u from both sides, and every (lower i, upper j) pair bounds s linearly.
-  double roll_pitch_fraction(const RotorVector& d, double& u_lo, double& u_hi) const noexcept {
-    double s = 1.0;
+  S roll_pitch_fraction(const RotorVector& d, S& u_lo, S& u_hi) const noexcept {
+    S s = S(1);
     for (int i = 0; i < kRotors; ++i) {
       for (int j = 0; j < kRotors; ++j) {
         // (w2_min_i - s d_i) / c_i <= (w2_max_j - s d_j) / c_j
-        const double alpha = d(j) / per_newton_(j) - d(i) / per_newton_(i);
-        const double beta = w2_max_(j) / per_newton_(j) - w2_min_(i) / per_newton_(i);
-        if (alpha > 0.0) s = std::min(s, beta / alpha);
+        const S alpha = d(j) / per_newton_(j) - d(i) / per_newton_(i);
+        const S beta = w2_max_(j) / per_newton_(j) - w2_min_(i) / per_newton_(i);
+        if (alpha > S(0)) s = std::min(s, beta / alpha);
       }
     }
-    s = std::max(s, 0.0);
-    u_lo = -INFINITY;
-    u_hi = INFINITY;
+    s = std::max(s, S(0));
+    u_lo = -std::numeric_limits<S>::infinity();
+    u_hi = std::numeric_limits<S>::infinity();
     for (int i = 0; i < kRotors; ++i) {
       u_lo = std::max(u_lo, (w2_min_(i) - s * d(i)) / per_newton_(i));
       u_hi = std::min(u_hi, (w2_max_(i) - s * d(i)) / per_newton_(i));
     }
-    if (u_lo > u_hi) u_lo = u_hi = 0.5 * (u_lo + u_hi);  // round-off at the optimum
+    if (u_lo > u_hi) u_lo = u_hi = S(0.5) * (u_lo + u_hi);  // round-off at the optimum
     return s;
   }
 
   /// Largest s in [0, 1] with w2_min <= x + s d <= w2_max for every rotor (x is feasible).
-  double feasible_fraction(const RotorVector& x, const RotorVector& d) const noexcept {
-    double s = 1.0;
+  S feasible_fraction(const RotorVector& x, const RotorVector& d) const noexcept {
+    S s = S(1);
     for (int i = 0; i < kRotors; ++i) {
-      if (d(i) > 0.0) s = std::min(s, (w2_max_(i) - x(i)) / d(i));
-      else if (d(i) < 0.0) s = std::min(s, (w2_min_(i) - x(i)) / d(i));
+      if (d(i) > S(0)) s = std::min(s, (w2_max_(i) - x(i)) / d(i));
+      else if (d(i) < S(0)) s = std::min(s, (w2_min_(i) - x(i)) / d(i));
     }
-    return std::max(s, 0.0);
+    return std::max(s, S(0));
   }
 
-  Eigen::Matrix4d A_;
-  Eigen::Matrix4d inverse_;  ///< A^-1 with its columns in the Wrench's order u_T, tau_x, tau_y, tau_z
+  Matrix4 A_;
+  Matrix4 inverse_;  ///< A^-1 with its columns in the Wrench's order u_T, tau_x, tau_y, tau_z
   RotorVector w2_min_, w2_max_, per_newton_;
   RotorVector w2_ok_lo_, w2_ok_hi_;    ///< feasible within these, allowing for round-off
   RotorVector at_limit_;               ///< headroom at or below this: the rotor is at its limit
-  double thrust_min_N_ = 0.0, thrust_max_N_ = 0.0;
+  S thrust_min_N_ = S(0), thrust_max_N_ = S(0);
 };
+
+using Allocator = AllocatorT<double>;
+using AllocatorF = AllocatorT<float>;
 
 }  // namespace geoflight::model

@@ -8,25 +8,35 @@
 
 namespace geoflight::model {
 
-class Inertia {
+/// In the scalar S of the code that uses it; built from the double tensor of QuadrotorParams
+/// (inverted in double, then rounded to S).
+template <class S>
+class InertiaT {
  public:
-  Inertia() = default;
-  /// `J` must be invertible (QuadrotorParams::check tests that it is symmetric positive definite).
-  explicit Inertia(const Eigen::Matrix3d& J)
-      : J_(J), J_inv_(J.inverse()), diagonal_(J.isDiagonal(0.0)), d_(J.diagonal()), d_inv_(J_inv_.diagonal()) {}
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+  using Matrix3 = Eigen::Matrix<S, 3, 3>;
 
-  Eigen::Vector3d times(const Eigen::Vector3d& v) const noexcept {
-    return diagonal_ ? Eigen::Vector3d(d_.cwiseProduct(v)) : Eigen::Vector3d(J_ * v);
+  InertiaT() = default;
+  /// `J` must be invertible (QuadrotorParams::check tests that it is symmetric positive definite).
+  explicit InertiaT(const Eigen::Matrix3d& J)
+      : J_(J.cast<S>()),
+        J_inv_(J.inverse().cast<S>()),
+        diagonal_(J.isDiagonal(0.0)),
+        d_(J_.diagonal()),
+        d_inv_(J_inv_.diagonal()) {}
+
+  Vector3 times(const Vector3& v) const noexcept { return diagonal_ ? Vector3(d_.cwiseProduct(v)) : Vector3(J_ * v); }
+  Vector3 inverse_times(const Vector3& v) const noexcept {
+    return diagonal_ ? Vector3(d_inv_.cwiseProduct(v)) : Vector3(J_inv_ * v);
   }
-  Eigen::Vector3d inverse_times(const Eigen::Vector3d& v) const noexcept {
-    return diagonal_ ? Eigen::Vector3d(d_inv_.cwiseProduct(v)) : Eigen::Vector3d(J_inv_ * v);
-  }
-  const Eigen::Matrix3d& matrix() const noexcept { return J_; }
+  const Matrix3& matrix() const noexcept { return J_; }
 
  private:
-  Eigen::Matrix3d J_ = Eigen::Matrix3d::Identity(), J_inv_ = Eigen::Matrix3d::Identity();
+  Matrix3 J_ = Matrix3::Identity(), J_inv_ = Matrix3::Identity();
   bool diagonal_ = true;
-  Eigen::Vector3d d_ = Eigen::Vector3d::Ones(), d_inv_ = Eigen::Vector3d::Ones();
+  Vector3 d_ = Vector3::Ones(), d_inv_ = Vector3::Ones();
 };
+
+using Inertia = InertiaT<double>;
 
 }  // namespace geoflight::model

@@ -12,7 +12,9 @@
 namespace geoflight::model {
 
 inline constexpr int kRotors = 4;
-using RotorVector = Eigen::Matrix<double, kRotors, 1>;
+template <class S>
+using RotorVectorT = Eigen::Matrix<S, kRotors, 1>;
+using RotorVector = RotorVectorT<double>;
 
 /// One rotor. Its thrust T = c_T w^2 acts along -z_b at the arm tip; its drag torque
 /// Q = c_Q w^2 acts about z_b with the sign of spin_direction.

@@ -8,19 +8,33 @@
 
 namespace geoflight::state {
 
-/// Full plant state. World frame NED for p and v; R is body(FRD)-to-world; omega in body.
-struct RigidBodyState {
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();      ///< m
-  Eigen::Vector3d v = Eigen::Vector3d::Zero();      ///< m/s
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d omega = Eigen::Vector3d::Zero();  ///< rad/s, body
-  model::RotorVector rotor_speed_radps = model::RotorVector::Zero();
+/// Full plant state. World frame NED for p and v; R is body(FRD)-to-world; omega in body. S
+/// is the scalar: the plant integrates in double, a single-precision controller reads a
+/// float copy (cast<float>()).
+template <class S>
+struct RigidBodyStateT {
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+  using Matrix3 = Eigen::Matrix<S, 3, 3>;
+  Vector3 p = Vector3::Zero();      ///< m
+  Vector3 v = Vector3::Zero();      ///< m/s
+  Matrix3 R = Matrix3::Identity();
+  Vector3 omega = Vector3::Zero();  ///< rad/s, body
+  model::RotorVectorT<S> rotor_speed_radps = model::RotorVectorT<S>::Zero();
 
   bool all_finite() const noexcept {
     return p.allFinite() && v.allFinite() && R.allFinite() && omega.allFinite() &&
            rotor_speed_radps.allFinite();
   }
+
+  template <class T>
+  RigidBodyStateT<T> cast() const noexcept {
+    return {p.template cast<T>(), v.template cast<T>(), R.template cast<T>(), omega.template cast<T>(),
+            rotor_speed_radps.template cast<T>()};
+  }
 };
+
+using RigidBodyState = RigidBodyStateT<double>;
+using RigidBodyStateF = RigidBodyStateT<float>;
 
 /// External force (world frame) and torque (body frame): the f_e, tau_e of eq. (5).
 struct ExternalWrench {

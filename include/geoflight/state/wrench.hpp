@@ -6,10 +6,19 @@
 
 namespace geoflight::state {
 
-/// The control inputs of eq. (5): total thrust u_T along -z_b and torque tau in the body frame.
-struct Wrench {
-  double u_T_N = 0.0;
-  Eigen::Vector3d tau_Nm = Eigen::Vector3d::Zero();  ///< body frame (FRD)
+/// u_T (N) and tau (N m, body FRD) in the scalar S of whoever computed them.
+template <class S>
+struct WrenchT {
+  S u_T_N = S(0);
+  Eigen::Matrix<S, 3, 1> tau_Nm = Eigen::Matrix<S, 3, 1>::Zero();  ///< body frame (FRD)
+
+  template <class T>
+  WrenchT<T> cast() const noexcept {
+    return {static_cast<T>(u_T_N), tau_Nm.template cast<T>()};
+  }
 };
+
+using Wrench = WrenchT<double>;
+using WrenchF = WrenchT<float>;
 
 }  // namespace geoflight::state
