@@ -1,5 +1,6 @@
 // The fixed-rate loop example (examples/fixed_rate_loop/hover_and_step.hpp) as Cortex-M7
-// firmware: the same hover and step, with the same pass criterion (final error below 1 cm),
+// firmware, with the controller and allocator in float (and once more in double, to compare):
+// the same hover and step, with the same pass criterion (final error below 1 cm),
 // built without exceptions, RTTI or heap and run under QEMU's mps2-an500 with semihosting.
 // It also counts the SysTick ticks of each controller-and-allocation cycle and of each
 // estimator update; run with `-icount shift=0` QEMU advances its clock one nanosecond per
@@ -52,22 +53,30 @@ int main() {
   firmware::write_int(static_cast<long long>(per_tick * 1000.0 + 0.5));
   firmware::write(" instructions per 1000 SysTick ticks\n");
 
-  SysTickTimer control;
-  const example::HoverAndStepResult r = example::fly_hover_and_step(control);
-  if (r.error) {
-    firmware::write("firmware_m7: refused: ");
-    firmware::write(r.error.where), firmware::write(": "), firmware::write(r.error.field), firmware::write(" ");
-    firmware::write(r.error.message), firmware::write("\n");
-    return 2;
+  // The firmware's configuration: the controller and allocator in float. The same flight in
+  // double, for comparison (the M7's FPU has both precisions).
+  SysTickTimer control_f, control_d;
+  const example::HoverAndStepResult f = example::fly_hover_and_step<float>(control_f);
+  const example::HoverAndStepResult d = example::fly_hover_and_step<double>(control_d);
+  for (const example::HoverAndStepResult* r : {&f, &d}) {
+    if (r->error) {
+      firmware::write("firmware_m7: refused: ");
+      firmware::write(r->error.where), firmware::write(": "), firmware::write(r->error.field), firmware::write(" ");
+      firmware::write(r->error.message), firmware::write("\n");
+      return 2;
+    }
   }
-  firmware::write("firmware_m7: ");
-  firmware::write_int(r.ticks);
-  firmware::write(" ticks at 1000 Hz, final position error ");
-  firmware::write_int(static_cast<long long>(r.final_error_m * 1e9 + 0.5));
-  firmware::write(" nm, saturated cycles ");
-  firmware::write_int(r.saturated_cycles);
-  firmware::write("\n");
-  report("firmware_m7: controller + allocation", control, per_tick);
+  for (const example::HoverAndStepResult* r : {&f, &d}) {
+    firmware::write(r == &f ? "firmware_m7 (float): " : "firmware_m7 (double): ");
+    firmware::write_int(r->ticks);
+    firmware::write(" ticks at 1000 Hz, final position error ");
+    firmware::write_int(static_cast<long long>(r->final_error_m * 1e9 + 0.5));
+    firmware::write(" nm, saturated cycles ");
+    firmware::write_int(r->saturated_cycles);
+    firmware::write("\n");
+  }
+  report("firmware_m7: controller + allocation (float)", control_f, per_tick);
+  report("firmware_m7: controller + allocation (double)", control_d, per_tick);
 
   SysTickTimer estimation;
   const long long estimate_nmg = units::estimate_hover_mass(estimation);  // 1e-9 kg
@@ -77,13 +86,17 @@ int main() {
   report("firmware_m7: wrench + mass estimator", estimation, per_tick);
 
   firmware::write("firmware_m7: RAM of the objects (bytes): controller ");
+  firmware::write_int(static_cast<long long>(units::kControllerFloatBytes));
+  firmware::write(" (float), ");
   firmware::write_int(static_cast<long long>(units::kControllerBytes));
-  firmware::write(", allocator ");
+  firmware::write(" (double); allocator ");
+  firmware::write_int(static_cast<long long>(units::kAllocatorFloatBytes));
+  firmware::write(" (float), ");
   firmware::write_int(static_cast<long long>(units::kAllocatorBytes));
-  firmware::write(", wrench estimator ");
+  firmware::write(" (double); wrench estimator ");
   firmware::write_int(static_cast<long long>(units::kWrenchEstimatorBytes));
   firmware::write(", mass estimator ");
   firmware::write_int(static_cast<long long>(units::kMassEstimatorBytes));
   firmware::write("\n");
-  return r.final_error_m < 0.01 ? 0 : 1;
+  return f.final_error_m < 0.01 && d.final_error_m < 0.01 ? 0 : 1;
 }

@@ -16,7 +16,9 @@
 namespace units {
 
 inline constexpr std::size_t kControllerBytes = sizeof(geoflight::control::GeometricController);
+inline constexpr std::size_t kControllerFloatBytes = sizeof(geoflight::control::GeometricControllerF);
 inline constexpr std::size_t kAllocatorBytes = sizeof(geoflight::model::Allocator);
+inline constexpr std::size_t kAllocatorFloatBytes = sizeof(geoflight::model::AllocatorF);
 inline constexpr std::size_t kWrenchEstimatorBytes = sizeof(geoflight::estimation::WrenchEstimator);
 inline constexpr std::size_t kMassEstimatorBytes = sizeof(geoflight::estimation::MassEstimator);
 

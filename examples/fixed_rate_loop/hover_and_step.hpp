@@ -33,11 +33,14 @@ struct NoTimer {
   void stop() noexcept {}
 };
 
-/// Flies 10 s; `timer.start()` and `timer.stop()` bracket each controller-and-allocation
-/// cycle (the part a flight controller runs; the plant stands in for the vehicle). The parts
-/// are made with create() (docs/linking_core.md, "Errors without exceptions"), so this builds
-/// with and without exceptions; a refused configuration returns at once with `error` set.
-template <class Timer = NoTimer>
+/// Flies 10 s with the controller and allocator in the scalar S (double, or float as on a
+/// single-precision flight computer; the plant stays double and the controller reads a copy
+/// of its state in S). `timer.start()` and `timer.stop()` bracket each controller-and-
+/// allocation cycle (the part a flight controller runs; the plant stands in for the vehicle).
+/// The parts are made with create() (docs/linking_core.md, "Errors without exceptions"), so
+/// this builds with and without exceptions; a refused configuration returns at once with
+/// `error` set.
+template <class S = double, class Timer = NoTimer>
 HoverAndStepResult fly_hover_and_step(Timer&& timer = Timer{}) {
   namespace gf = geoflight;
   // ---- set-up: everything that allocates or validates happens here ----
@@ -48,15 +51,15 @@ HoverAndStepResult fly_hover_and_step(Timer&& timer = Timer{}) {
   gf::sim::SimParams sim_params;  // RK4 at 1 kHz, ground at z = 0, motor lag on
   sim_params.dt_s = 1e-3;
   HoverAndStepResult r;
-  std::optional<gf::control::GeometricController> made_controller =
-      gf::control::GeometricController::create(vehicle, params, r.error);
+  std::optional<gf::control::GeometricControllerT<S>> made_controller =
+      gf::control::GeometricControllerT<S>::create(vehicle, params, r.error);
   if (!made_controller) return r;
-  const std::optional<gf::model::Allocator> made_allocator = gf::model::Allocator::create(vehicle, r.error);
+  const std::optional<gf::model::AllocatorT<S>> made_allocator = gf::model::AllocatorT<S>::create(vehicle, r.error);
   if (!made_allocator) return r;
   std::optional<gf::sim::QuadrotorSim> made_plant = gf::sim::QuadrotorSim::create(vehicle, sim_params, r.error);
   if (!made_plant) return r;
-  gf::control::GeometricController& controller = *made_controller;
-  const gf::model::Allocator& allocator = *made_allocator;
+  gf::control::GeometricControllerT<S>& controller = *made_controller;
+  const gf::model::AllocatorT<S>& allocator = *made_allocator;
   gf::sim::QuadrotorSim& plant = *made_plant;
   gf::state::RigidBodyState start;
   start.p = {0.0, 0.0, -2.0};  // NED: 2 m of altitude
@@ -70,26 +73,25 @@ HoverAndStepResult fly_hover_and_step(Timer&& timer = Timer{}) {
   const double duration_s = 10.0, step_at_s = 1.0;
   r.ticks = static_cast<long>(duration_s * r.loop_rate_hz);
 
-  gf::state::FlatReference ref;  // a set-point: v, a, jerk, snap and yaw rates zero
-  ref.p = start.p;
-  ref.yaw = 0.0;
+  gf::state::FlatReferenceT<S> ref;  // a set-point: v, a, jerk, snap and yaw rates zero
+  ref.p = start.p.cast<S>();
   const Eigen::Vector3d target(1.0, 1.0, -3.0);
 
   // ---- the loop ----
-  gf::model::AllocationResult cmd = allocator.allocate(gf::state::Wrench{});
+  gf::model::AllocationResultT<S> cmd = allocator.allocate(gf::state::WrenchT<S>{});
   for (long k = 0; k < r.ticks; ++k) {
     const double t = static_cast<double>(k) / r.loop_rate_hz;
-    if (t >= step_at_s) ref.p = target;
+    if (t >= step_at_s) ref.p = target.cast<S>();
 
-    const gf::state::RigidBodyState& x = plant.state();  // on a vehicle: the state estimate
+    const gf::state::RigidBodyStateT<S> x = plant.state().template cast<S>();  // on a vehicle: the state estimate
     timer.start();
-    if (k % outer_every == 0) controller.update_outer(x, ref);             // F_d, R_d, omega_d (eqs. 8-12)
-    const gf::control::ControllerOutput& out = controller.update_inner(x);  // u_T, tau (eqs. 10-13)
-    cmd = allocator.allocate(out.wrench);                                    // rotor speeds (eq. 4 inverted)
+    if (k % outer_every == 0) controller.update_outer(x, ref);                 // F_d, R_d, omega_d (eqs. 8-12)
+    const gf::control::ControllerOutputT<S>& out = controller.update_inner(x);  // u_T, tau (eqs. 10-13)
+    cmd = allocator.allocate(out.wrench);                                        // rotor speeds (eq. 4 inverted)
     timer.stop();
     r.saturated_cycles += cmd.saturated() ? 1 : 0;
 
-    plant.step(cmd.speed_radps);  // on a vehicle: send cmd.speed_radps to the motors
+    plant.step(cmd.speed_radps.template cast<double>());  // on a vehicle: send the speeds to the motors
   }
 
   r.final_error_m = (plant.state().p - target).norm();

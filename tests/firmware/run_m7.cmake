@@ -29,7 +29,7 @@ run("configure" ${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/firmware_m7" -B "${W
     -DCMAKE_TOOLCHAIN_FILE=${SOURCE_DIR}/cmake/toolchains/cortex-m7.cmake -DCMAKE_BUILD_TYPE=Release)
 run("build" ${CMAKE_COMMAND} --build "${WORK_DIR}")
 
-file(GLOB objects "${WORK_DIR}/CMakeFiles/size_probes.dir/size_*.obj")
+file(GLOB objects "${WORK_DIR}/CMakeFiles/size_probes_*.dir/size_*.obj")
 run("arm-none-eabi-size" ${found_arm-none-eabi-size} "${WORK_DIR}/firmware_m7.elf" ${objects})
 message("${run_output}")
 
