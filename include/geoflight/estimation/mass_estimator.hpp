@@ -11,6 +11,10 @@
 // Settling: time is cut into windows of window_s; a window whose samples all lie within
 // tolerance_kg of each other makes the estimate "converged" and reports the window's mean.
 // A later window that spreads more clears converged() until the value settles again.
+//
+// Scalar: MassEstimatorT<S> updates in S (double or float); the parameters stay double and
+// are converted to S once, at construction. MassEstimator is the double instantiation,
+// MassEstimatorF the float one.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -41,25 +45,36 @@ struct MassEstimatorParams {
 #endif
 };
 
-class MassEstimator {
+template <class S>
+class MassEstimatorT {
  public:
+  using Scalar = S;
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+
   static ParamError check(const MassEstimatorParams& params) noexcept { return params.check(); }
   /// No-throw construction: empty, with `error` set, when check(params) fails.
-  static std::optional<MassEstimator> create(const MassEstimatorParams& params, ParamError& error) noexcept {
+  static std::optional<MassEstimatorT> create(const MassEstimatorParams& params, ParamError& error) noexcept {
     error = check(params);
     if (error) return std::nullopt;
-    return MassEstimator(unchecked, params);
+    return MassEstimatorT(unchecked, params);
   }
 #if GEOFLIGHT_HAS_EXCEPTIONS
   /// Throws std::invalid_argument when check(params) fails.
-  explicit MassEstimator(const MassEstimatorParams& params) : MassEstimator(throw_if_error(check(params)), params) {}
+  explicit MassEstimatorT(const MassEstimatorParams& params) : MassEstimatorT(throw_if_error(check(params)), params) {}
 #endif
   /// `params` must pass check(params).
-  MassEstimator(Unchecked, const MassEstimatorParams& params) noexcept : p_(params) { reset(); }
+  MassEstimatorT(Unchecked, const MassEstimatorParams& params) noexcept
+      : p_(params),
+        nominal_kg_(static_cast<S>(params.nominal_mass_kg)),
+        gravity_(static_cast<S>(params.gravity_mps2)),
+        window_s_(static_cast<S>(params.window_s)),
+        tolerance_kg_(static_cast<S>(params.tolerance_kg)) {
+    reset();
+  }
 
   void reset() noexcept {
-    raw_kg_ = p_.nominal_mass_kg;
-    estimate_kg_ = p_.nominal_mass_kg;
+    raw_kg_ = nominal_kg_;
+    estimate_kg_ = nominal_kg_;
     converged_ = false;
     ever_converged_ = false;
     start_window();
@@ -67,15 +82,15 @@ class MassEstimator {
 
   /// Feed the estimated external force (world NED, N) of a step of dt_s seconds.
   /// Non-finite samples are ignored.
-  void update(const Eigen::Vector3d& f_e_hat_world_N, double dt_s) noexcept {
-    if (!(f_e_hat_world_N.allFinite() && std::isfinite(dt_s) && dt_s > 0.0)) return;
-    raw_kg_ = p_.nominal_mass_kg + f_e_hat_world_N.z() / p_.gravity_mps2;  // eq. (27)
+  void update(const Vector3& f_e_hat_world_N, S dt_s) noexcept {
+    if (!(f_e_hat_world_N.allFinite() && std::isfinite(dt_s) && dt_s > S(0))) return;
+    raw_kg_ = nominal_kg_ + f_e_hat_world_N.z() / gravity_;  // eq. (27)
     window_min_ = std::min(window_min_, raw_kg_);
     window_max_ = std::max(window_max_, raw_kg_);
     window_sum_ += raw_kg_ * dt_s;
     window_time_ += dt_s;
-    if (window_time_ >= p_.window_s) {
-      converged_ = window_max_ - window_min_ <= p_.tolerance_kg;
+    if (window_time_ >= window_s_) {
+      converged_ = window_max_ - window_min_ <= tolerance_kg_;
       if (converged_) {
         estimate_kg_ = window_sum_ / window_time_;
         ever_converged_ = true;
@@ -85,26 +100,31 @@ class MassEstimator {
   }
 
   /// The last settled value (kg); the nominal mass until the first window settles.
-  double mass_kg() const noexcept { return estimate_kg_; }
+  S mass_kg() const noexcept { return estimate_kg_; }
   /// Eq. (27) on the latest sample, unfiltered by the settling test (kg).
-  double raw_mass_kg() const noexcept { return raw_kg_; }
+  S raw_mass_kg() const noexcept { return raw_kg_; }
   /// True when the last complete window met the settling criterion.
   bool converged() const noexcept { return converged_; }
   /// True once any window has settled (mass_kg() is then an estimate, not the nominal).
   bool has_estimate() const noexcept { return ever_converged_; }
+  const MassEstimatorParams& params() const noexcept { return p_; }
 
  private:
   void start_window() noexcept {
-    window_min_ = std::numeric_limits<double>::infinity();
-    window_max_ = -std::numeric_limits<double>::infinity();
-    window_sum_ = 0.0;
-    window_time_ = 0.0;
+    window_min_ = std::numeric_limits<S>::infinity();
+    window_max_ = -std::numeric_limits<S>::infinity();
+    window_sum_ = S(0);
+    window_time_ = S(0);
   }
 
   MassEstimatorParams p_;
-  double raw_kg_ = 0.0, estimate_kg_ = 0.0;
+  S nominal_kg_, gravity_, window_s_, tolerance_kg_;  ///< p_'s values in S
+  S raw_kg_ = S(0), estimate_kg_ = S(0);
   bool converged_ = false, ever_converged_ = false;
-  double window_min_ = 0.0, window_max_ = 0.0, window_sum_ = 0.0, window_time_ = 0.0;
+  S window_min_ = S(0), window_max_ = S(0), window_sum_ = S(0), window_time_ = S(0);
 };
+
+using MassEstimator = MassEstimatorT<double>;
+using MassEstimatorF = MassEstimatorT<float>;
 
 }  // namespace geoflight::estimation

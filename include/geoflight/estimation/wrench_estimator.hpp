@@ -12,6 +12,11 @@
 // Each step advances the chain by the exact discretisation of that linear system for a
 // wrench held constant over the step (zero-order hold), driven by the step's momentum
 // balance; the discrete response therefore samples the continuous G(s).
+//
+// Scalar: WrenchEstimatorT<S> runs its per-step arithmetic in S (double or float); the
+// parameters stay double and are converted once, at construction, after the set-up
+// (Butterworth gains, the discretisation for nominal_dt_s) has been computed in double.
+// WrenchEstimator / WrenchEstimatorInput are the double instantiation, ...F the float one.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -26,7 +31,10 @@
 
 namespace geoflight::estimation {
 
-using Vector6d = Eigen::Matrix<double, 6, 1>;
+template <class S>
+using Vector6 = Eigen::Matrix<S, 6, 1>;
+using Vector6d = Vector6<double>;
+using Vector6f = Vector6<float>;
 
 /// Configuration, checked once when the estimator is built.
 struct WrenchEstimatorParams {
@@ -83,15 +91,20 @@ struct WrenchEstimatorParams {
 };
 
 /// One sample: the measured state at the end of the step and the command applied over it.
-struct WrenchEstimatorInput {
-  Eigen::Vector3d velocity_world_mps = Eigen::Vector3d::Zero();  ///< v, world NED
-  Eigen::Vector3d omega_body_radps = Eigen::Vector3d::Zero();    ///< omega, body FRD
-  Eigen::Matrix3d R_body_to_world = Eigen::Matrix3d::Identity();  ///< R
+template <class S>
+struct WrenchEstimatorInputT {
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+  using Matrix3 = Eigen::Matrix<S, 3, 3>;
+  Vector3 velocity_world_mps = Vector3::Zero();  ///< v, world NED
+  Vector3 omega_body_radps = Vector3::Zero();    ///< omega, body FRD
+  Matrix3 R_body_to_world = Matrix3::Identity();  ///< R
   /// u_T (N) and tau (N m, body): the command held over the step that ends at this
   /// sample (zero-order hold), i.e. the one computed in the previous control cycle.
-  double thrust_N = 0.0;
-  Eigen::Vector3d torque_body_Nm = Eigen::Vector3d::Zero();
+  S thrust_N = S(0);
+  Vector3 torque_body_Nm = Vector3::Zero();
 };
+using WrenchEstimatorInput = WrenchEstimatorInputT<double>;
+using WrenchEstimatorInputF = WrenchEstimatorInputT<float>;
 
 enum class EstimatorStatus : std::uint8_t {
   kNotStarted,     ///< no sample yet: the next valid one anchors q(0)
@@ -102,24 +115,33 @@ enum class EstimatorStatus : std::uint8_t {
 
 namespace detail {
 /// exp(M) by scaling and squaring of a degree-16 Taylor series. Fixed size, no heap; the
-/// scaled norm is <= 1/4, where the truncation error is below 1e-26.
-template <int N>
-Eigen::Matrix<double, N, N> expm(const Eigen::Matrix<double, N, N>& M) noexcept {
-  using Mat = Eigen::Matrix<double, N, N>;
-  const double norm = M.cwiseAbs().rowwise().sum().maxCoeff();
+/// scaled norm is <= 1/4, where the truncation error is below 1e-26 (far below float's
+/// rounding too, for T = float).
+template <int N, class T>
+Eigen::Matrix<T, N, N> expm(const Eigen::Matrix<T, N, N>& M) noexcept {
+  using Mat = Eigen::Matrix<T, N, N>;
+  const T norm = M.cwiseAbs().rowwise().sum().maxCoeff();
   int squarings = 0;
-  if (norm > 0.25) squarings = static_cast<int>(std::ceil(std::log2(norm / 0.25)));
-  const Mat A = M / std::ldexp(1.0, squarings);
+  if (norm > T(0.25)) squarings = static_cast<int>(std::ceil(std::log2(norm / T(0.25))));
+  const Mat A = M / std::ldexp(T(1), squarings);
   Mat E = Mat::Identity();
-  for (int k = 16; k >= 1; --k) E = Mat::Identity() + (A * E) / static_cast<double>(k);
+  for (int k = 16; k >= 1; --k) E = Mat::Identity() + (A * E) / static_cast<T>(k);
   for (int i = 0; i < squarings; ++i) E = (E * E).eval();
   return E;
 }
 }  // namespace detail
 
-class WrenchEstimator {
+template <class S>
+class WrenchEstimatorT {
  public:
+  using Scalar = S;
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+  using Matrix3 = Eigen::Matrix<S, 3, 3>;
+  using Vector6 = estimation::Vector6<S>;
+  using Input = WrenchEstimatorInputT<S>;
+
   /// Empty when `params` pass their check() and, with a cut-off, give Butterworth gains.
+  /// The same for every S: the parameters and the set-up are double.
   static ParamError check(const WrenchEstimatorParams& params) noexcept {
     if (const ParamError e = params.check()) return e;
     ParamError error;
@@ -127,44 +149,43 @@ class WrenchEstimator {
     return error;
   }
   /// No-throw construction: empty, with `error` set, when check(params) fails.
-  static std::optional<WrenchEstimator> create(const WrenchEstimatorParams& params, ParamError& error) noexcept {
+  static std::optional<WrenchEstimatorT> create(const WrenchEstimatorParams& params, ParamError& error) noexcept {
     error = check(params);
     if (error) return std::nullopt;
-    return WrenchEstimator(unchecked, params);
+    return WrenchEstimatorT(unchecked, params);
   }
 #if GEOFLIGHT_HAS_EXCEPTIONS
   /// Throws std::invalid_argument when check(params) fails.
-  explicit WrenchEstimator(const WrenchEstimatorParams& params)
-      : WrenchEstimator(throw_if_error(check(params)), params) {}
+  explicit WrenchEstimatorT(const WrenchEstimatorParams& params)
+      : WrenchEstimatorT(throw_if_error(check(params)), params) {}
 #endif
-  /// `params` must pass check(params).
-  WrenchEstimator(Unchecked, const WrenchEstimatorParams& params) noexcept : p_(params) {
+  /// `params` must pass check(params). Gains, the continuous chain and (with nominal_dt_s)
+  /// its discretisation are computed in double, then converted to S.
+  WrenchEstimatorT(Unchecked, const WrenchEstimatorParams& params) noexcept
+      : p_(params),
+        mass_(static_cast<S>(params.mass_kg)),
+        mg_(static_cast<S>(params.mass_kg * params.gravity_mps2)),
+        inertia_(params.inertia_kgm2.cast<S>()) {
     r_ = params.order;
     K_ = params.cutoff_radps > 0.0
              ? detail::gains_from_coefficients(r_, detail::butterworth_coefficients(r_, params.cutoff_radps))
              : params.gains;
-    // Continuous chain x' = A x + B w_e, x = [gamma_1 .. gamma_r] (one column per channel):
-    //   gamma_1' = K_1 (w_e - gamma_r),  gamma_i' = K_i (gamma_{i-1} - gamma_r).
-    A_.setZero();
-    B_.setZero();
-    A_(0, r_ - 1) -= K_[0];
-    B_(0) = K_[0];
-    for (int i = 1; i < r_; ++i) {
-      A_(i, i - 1) += K_[i];
-      A_(i, r_ - 1) -= K_[i];
-    }
-    if (params.nominal_dt_s > 0.0) discretise(params.nominal_dt_s);
+    Eigen::Matrix<double, kN, kN> A;
+    Eigen::Matrix<double, kN, 1> B;
+    continuous_chain(r_, K_, A, B);
+    A_ = A.cast<S>();
+    B_ = B.cast<S>();
+    if (params.nominal_dt_s > 0.0) discretise<double>(A, B, params.nominal_dt_s);
     clear_chain();
   }
 
   /// Start from a measured state: q(0) = [m v; I_b omega], estimate zero. The attitude of
   /// this instant is taken from the next sample.
-  void reset(const Eigen::Vector3d& v_world_mps, const Eigen::Vector3d& omega_body_radps) noexcept {
-    reset(v_world_mps, omega_body_radps, Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  void reset(const Vector3& v_world_mps, const Vector3& omega_body_radps) noexcept {
+    reset(v_world_mps, omega_body_radps, Matrix3::Constant(std::numeric_limits<S>::quiet_NaN()));
   }
   /// As above, with the attitude R at that instant too.
-  void reset(const Eigen::Vector3d& v_world_mps, const Eigen::Vector3d& omega_body_radps,
-             const Eigen::Matrix3d& R_body_to_world) noexcept {
+  void reset(const Vector3& v_world_mps, const Vector3& omega_body_radps, const Matrix3& R_body_to_world) noexcept {
     clear_chain();
     if (!(v_world_mps.allFinite() && omega_body_radps.allFinite())) {
       anchored_ = false;  // nothing usable: anchor on the next valid sample instead
@@ -180,31 +201,31 @@ class WrenchEstimator {
 
   /// One estimator step of length dt_s (s). Returns the new estimate; on a rejected sample
   /// the previous estimate is kept, status() says why, and the next valid sample re-anchors.
-  void update(const WrenchEstimatorInput& in, double dt_s) noexcept {
-    if (!(std::isfinite(dt_s) && dt_s > 0.0 && in.velocity_world_mps.allFinite() &&
+  /// A dt_s other than the last one (or nominal_dt_s) re-discretises, in S.
+  void update(const Input& in, S dt_s) noexcept {
+    if (!(std::isfinite(dt_s) && dt_s > S(0) && in.velocity_world_mps.allFinite() &&
           in.omega_body_radps.allFinite() && in.R_body_to_world.allFinite() &&
           std::isfinite(in.thrust_N) && in.torque_body_Nm.allFinite())) {
       reject(EstimatorStatus::kInputRejected);
       return;
     }
-    const Vector6d q = momentum(in.velocity_world_mps, in.omega_body_radps);
-    const Eigen::Vector3d Re3 = in.R_body_to_world.col(2);
-    const Eigen::Vector3d gyro = gyroscopic(in.omega_body_radps);
+    const Vector6 q = momentum(in.velocity_world_mps, in.omega_body_radps);
+    const Vector3 Re3 = in.R_body_to_world.col(2);
+    const Vector3 gyro = gyroscopic(in.omega_body_radps);
     if (!anchored_) {  // first sample (or first after a rejection): it defines q(0)
       anchor(q, Re3, gyro);
       return;
     }
     if (!have_Re3_prev_) Re3_prev_ = Re3;
-    if (dt_s != dt_cached_) discretise(dt_s);
+    if (dt_s != dt_cached_) discretise<S>(A_, B_, dt_s);
 
     // Mean external wrench over the step: (q_k - q_{k-1} - int beta dt) / dt. Gravity and
     // the held u_T, tau integrate exactly; R e3 and -omega x I_b omega by the trapezoid rule.
-    Vector6d w_bar;
-    w_bar.head<3>() = (q.head<3>() - q_prev_.head<3>()) * inv_dt_ -
-                      (p_.mass_kg * p_.gravity_mps2 * Eigen::Vector3d::UnitZ() -
-                       (0.5 * in.thrust_N) * (Re3 + Re3_prev_));
-    w_bar.tail<3>() = (q.tail<3>() - q_prev_.tail<3>()) * inv_dt_ -
-                      (0.5 * (gyro + gyro_prev_) + in.torque_body_Nm);
+    Vector6 w_bar;
+    w_bar.template head<3>() = (q.template head<3>() - q_prev_.template head<3>()) * inv_dt_ -
+                               (mg_ * Vector3::UnitZ() - (S(0.5) * in.thrust_N) * (Re3 + Re3_prev_));
+    w_bar.template tail<3>() = (q.template tail<3>() - q_prev_.template tail<3>()) * inv_dt_ -
+                               (S(0.5) * (gyro + gyro_prev_) + in.torque_body_Nm);
 
     if (!advance_chain(w_bar)) {  // finite but absurd inputs overflowed
       reject(EstimatorStatus::kResultRejected);
@@ -219,37 +240,38 @@ class WrenchEstimator {
   }
 
   /// Convenience: update and return the estimate.
-  const Vector6d& step(const WrenchEstimatorInput& in, double dt_s) noexcept {
+  const Vector6& step(const Input& in, S dt_s) noexcept {
     update(in, dt_s);
     return wrench();
   }
 
   /// w_hat = gamma_r = [f_e_hat (world, N); tau_e_hat (body, N m)].
-  const Vector6d& wrench() const noexcept { return w_hat_; }
-  Eigen::Vector3d force_world_N() const noexcept { return w_hat_.head<3>(); }
-  Eigen::Vector3d torque_body_Nm() const noexcept { return w_hat_.tail<3>(); }
+  const Vector6& wrench() const noexcept { return w_hat_; }
+  Vector3 force_world_N() const noexcept { return w_hat_.template head<3>(); }
+  Vector3 torque_body_Nm() const noexcept { return w_hat_.template tail<3>(); }
   /// gamma_i, i = 1..r (internal states of eq. 23, unit of a wrench).
-  const Vector6d& gamma(int i) const noexcept { return gamma_[i - 1]; }
+  const Vector6& gamma(int i) const noexcept { return gamma_[i - 1]; }
 
   EstimatorStatus status() const noexcept { return status_; }
   /// Samples rejected since construction (input or result), for health monitoring.
   std::uint64_t rejected_samples() const noexcept { return rejected_; }
   int order() const noexcept { return r_; }
+  /// K_1..K_r as computed at construction (double, the configuration).
   const EstimatorGains& gains() const noexcept { return K_; }
   const WrenchEstimatorParams& params() const noexcept { return p_; }
 
  private:
   static constexpr int kN = kMaxEstimatorOrder;
-  using ChainMatrix = Eigen::Matrix<double, kN, kN>;
-  using ChainVector = Eigen::Matrix<double, kN, 1>;
+  using ChainMatrix = Eigen::Matrix<S, kN, kN>;
+  using ChainVector = Eigen::Matrix<S, kN, 1>;
 
   /// gamma <- Ad gamma + Bd w_bar (exact ZOH discretisation of eqs. 23-24). Dispatching on
   /// r to a fixed-size product lets the compiler unroll it; false (and no change) if the
   /// result would not be finite.
   template <int R>
-  bool advance_fixed(const Vector6d& w_bar) noexcept {
-    std::array<Vector6d, R> next;
-    double checksum = 0.0;
+  bool advance_fixed(const Vector6& w_bar) noexcept {
+    std::array<Vector6, R> next;
+    S checksum = S(0);
     for (int i = 0; i < R; ++i) {
       next[i] = Bd_(i) * w_bar;
       for (int j = 0; j < R; ++j) next[i] += Ad_(i, j) * gamma_[j];
@@ -259,7 +281,7 @@ class WrenchEstimator {
     for (int i = 0; i < R; ++i) gamma_[i] = next[i];
     return true;
   }
-  bool advance_chain(const Vector6d& w_bar) noexcept {
+  bool advance_chain(const Vector6& w_bar) noexcept {
     static_assert(kN == 8, "advance_chain dispatches orders 1..8");
     switch (r_) {
       case 1: return advance_fixed<1>(w_bar);
@@ -273,16 +295,14 @@ class WrenchEstimator {
     }
   }
 
-  Vector6d momentum(const Eigen::Vector3d& v, const Eigen::Vector3d& omega) const noexcept {
-    Vector6d q;
-    q.head<3>() = p_.mass_kg * v;
-    q.tail<3>() = p_.inertia_kgm2 * omega;
+  Vector6 momentum(const Vector3& v, const Vector3& omega) const noexcept {
+    Vector6 q;
+    q.template head<3>() = mass_ * v;
+    q.template tail<3>() = inertia_ * omega;
     return q;
   }
-  Eigen::Vector3d gyroscopic(const Eigen::Vector3d& omega) const noexcept {
-    return -omega.cross(p_.inertia_kgm2 * omega);
-  }
-  void anchor(const Vector6d& q, const Eigen::Vector3d& Re3, const Eigen::Vector3d& gyro) noexcept {
+  Vector3 gyroscopic(const Vector3& omega) const noexcept { return -omega.cross(inertia_ * omega); }
+  void anchor(const Vector6& q, const Vector3& Re3, const Vector3& gyro) noexcept {
     q_prev_ = q;
     Re3_prev_ = Re3;
     gyro_prev_ = gyro;
@@ -301,36 +321,58 @@ class WrenchEstimator {
     anchored_ = false;
     status_ = EstimatorStatus::kNotStarted;
   }
+  /// Continuous chain x' = A x + B w_e, x = [gamma_1 .. gamma_r] (one column per channel):
+  ///   gamma_1' = K_1 (w_e - gamma_r),  gamma_i' = K_i (gamma_{i-1} - gamma_r).
+  static void continuous_chain(int r, const EstimatorGains& K, Eigen::Matrix<double, kN, kN>& A,
+                               Eigen::Matrix<double, kN, 1>& B) noexcept {
+    A.setZero();
+    B.setZero();
+    A(0, r - 1) -= K[0];
+    B(0) = K[0];
+    for (int i = 1; i < r; ++i) {
+      A(i, i - 1) += K[i];
+      A(i, r - 1) -= K[i];
+    }
+  }
   /// Ad = exp(A dt), Bd = int_0^dt exp(A s) ds B, from one exponential of the augmented
-  /// matrix [[A, B], [0, 0]] dt. Only when dt changes; a fixed-rate loop pays it once.
-  void discretise(double dt) noexcept {
-    Eigen::Matrix<double, kN + 1, kN + 1> M = Eigen::Matrix<double, kN + 1, kN + 1>::Zero();
-    M.topLeftCorner(r_, r_) = A_.topLeftCorner(r_, r_) * dt;
-    M.block(0, r_, r_, 1) = B_.head(r_) * dt;
-    const Eigen::Matrix<double, kN + 1, kN + 1> E = detail::expm(M);
+  /// matrix [[A, B], [0, 0]] dt, computed in T (double at construction, S on a dt change)
+  /// and stored in S. Only when dt changes; a fixed-rate loop pays it once.
+  template <class T>
+  void discretise(const Eigen::Matrix<T, kN, kN>& A, const Eigen::Matrix<T, kN, 1>& B, T dt) noexcept {
+    using Augmented = Eigen::Matrix<T, kN + 1, kN + 1>;
+    Augmented M = Augmented::Zero();
+    M.topLeftCorner(r_, r_) = A.topLeftCorner(r_, r_) * dt;
+    M.block(0, r_, r_, 1) = B.head(r_) * dt;
+    const Augmented E = detail::expm(M);
     Ad_.setZero();
     Bd_.setZero();
-    Ad_.topLeftCorner(r_, r_) = E.topLeftCorner(r_, r_);
-    Bd_.head(r_) = E.block(0, r_, r_, 1);
-    dt_cached_ = dt;
-    inv_dt_ = 1.0 / dt;
+    Ad_.topLeftCorner(r_, r_) = E.topLeftCorner(r_, r_).template cast<S>();
+    Bd_.head(r_) = E.block(0, r_, r_, 1).template cast<S>();
+    dt_cached_ = static_cast<S>(dt);
+    inv_dt_ = static_cast<S>(T(1) / dt);
   }
 
   WrenchEstimatorParams p_;
+  S mass_;     ///< m
+  S mg_;       ///< m g, rounded once from the double product
+  Matrix3 inertia_;  ///< I_b
   int r_ = 1;
   EstimatorGains K_{};
   ChainMatrix A_, Ad_;
   ChainVector B_, Bd_;
-  double dt_cached_ = -1.0, inv_dt_ = 0.0;
-  std::array<Vector6d, kN> gamma_;
-  Vector6d w_hat_;
-  Vector6d q_prev_ = Vector6d::Zero();
-  Eigen::Vector3d Re3_prev_ = Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d gyro_prev_ = Eigen::Vector3d::Zero();
+  S dt_cached_ = S(-1), inv_dt_ = S(0);
+  std::array<Vector6, kN> gamma_;
+  Vector6 w_hat_;
+  Vector6 q_prev_ = Vector6::Zero();
+  Vector3 Re3_prev_ = Vector3::UnitZ();
+  Vector3 gyro_prev_ = Vector3::Zero();
   bool have_Re3_prev_ = false;
   bool anchored_ = false;
   EstimatorStatus status_ = EstimatorStatus::kNotStarted;
   std::uint64_t rejected_ = 0;
 };
+
+using WrenchEstimator = WrenchEstimatorT<double>;
+using WrenchEstimatorF = WrenchEstimatorT<float>;
 
 }  // namespace geoflight::estimation
