@@ -5,7 +5,8 @@
 //   G(s) = c_0 / (s^r + c_{r-1} s^{r-1} + ... + c_1 s + c_0)              (eq. 26)
 // with c_j = prod_{i=j+1..r} K_i                                          (eq. 25).
 // Choosing the c_j of an order-r Butterworth low-pass of cut-off omega_c gives a maximally
-// flat response and unit DC gain. Everything here runs once, at construction.
+// flat response and unit DC gain. Everything here runs once, at construction, and in double
+// whatever the estimator's scalar (WrenchEstimatorT<float> rounds the resulting chain once).
 
 #include <algorithm>
 #include <array>

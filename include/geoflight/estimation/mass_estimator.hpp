@@ -14,7 +14,9 @@
 //
 // Scalar: MassEstimatorT<S> updates in S (double or float); the parameters stay double and
 // are converted to S once, at construction. MassEstimator is the double instantiation,
-// MassEstimatorF the float one.
+// MassEstimatorF the float one. The window closes when the summed dt reaches window_s, in
+// S: 0.001f summed 1000 times is 0.99999, so a float window of 1 s at 1 kHz holds 1001
+// samples (double: 1000).
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -64,8 +66,7 @@ class MassEstimatorT {
 #endif
   /// `params` must pass check(params).
   MassEstimatorT(Unchecked, const MassEstimatorParams& params) noexcept
-      : p_(params),
-        nominal_kg_(static_cast<S>(params.nominal_mass_kg)),
+      : nominal_kg_(static_cast<S>(params.nominal_mass_kg)),
         gravity_(static_cast<S>(params.gravity_mps2)),
         window_s_(static_cast<S>(params.window_s)),
         tolerance_kg_(static_cast<S>(params.tolerance_kg)) {
@@ -107,7 +108,6 @@ class MassEstimatorT {
   bool converged() const noexcept { return converged_; }
   /// True once any window has settled (mass_kg() is then an estimate, not the nominal).
   bool has_estimate() const noexcept { return ever_converged_; }
-  const MassEstimatorParams& params() const noexcept { return p_; }
 
  private:
   void start_window() noexcept {
@@ -117,8 +117,7 @@ class MassEstimatorT {
     window_time_ = S(0);
   }
 
-  MassEstimatorParams p_;
-  S nominal_kg_, gravity_, window_s_, tolerance_kg_;  ///< p_'s values in S
+  S nominal_kg_, gravity_, window_s_, tolerance_kg_;  ///< the parameters, in S
   S raw_kg_ = S(0), estimate_kg_ = S(0);
   bool converged_ = false, ever_converged_ = false;
   S window_min_ = S(0), window_max_ = S(0), window_sum_ = S(0), window_time_ = S(0);

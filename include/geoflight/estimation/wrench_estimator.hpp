@@ -159,8 +159,8 @@ class WrenchEstimatorT {
   explicit WrenchEstimatorT(const WrenchEstimatorParams& params)
       : WrenchEstimatorT(throw_if_error(check(params)), params) {}
 #endif
-  /// `params` must pass check(params). Gains, the continuous chain and (with nominal_dt_s)
-  /// its discretisation are computed in double, then converted to S.
+  /// `params` must pass check(params). The gains and (with nominal_dt_s) the discretised
+  /// chain are computed in double, then converted to S.
   WrenchEstimatorT(Unchecked, const WrenchEstimatorParams& params) noexcept
       : p_(params),
         mass_(static_cast<S>(params.mass_kg)),
@@ -170,12 +170,7 @@ class WrenchEstimatorT {
     K_ = params.cutoff_radps > 0.0
              ? detail::gains_from_coefficients(r_, detail::butterworth_coefficients(r_, params.cutoff_radps))
              : params.gains;
-    Eigen::Matrix<double, kN, kN> A;
-    Eigen::Matrix<double, kN, 1> B;
-    continuous_chain(r_, K_, A, B);
-    A_ = A.cast<S>();
-    B_ = B.cast<S>();
-    if (params.nominal_dt_s > 0.0) discretise<double>(A, B, params.nominal_dt_s);
+    if (params.nominal_dt_s > 0.0) discretise<double>(params.nominal_dt_s);
     clear_chain();
   }
 
@@ -217,7 +212,7 @@ class WrenchEstimatorT {
       return;
     }
     if (!have_Re3_prev_) Re3_prev_ = Re3;
-    if (dt_s != dt_cached_) discretise<S>(A_, B_, dt_s);
+    if (dt_s != dt_cached_) discretise<S>(dt_s);
 
     // Mean external wrench over the step: (q_k - q_{k-1} - int beta dt) / dt. Gravity and
     // the held u_T, tau integrate exactly; R e3 and -omega x I_b omega by the trapezoid rule.
@@ -321,24 +316,22 @@ class WrenchEstimatorT {
     anchored_ = false;
     status_ = EstimatorStatus::kNotStarted;
   }
-  /// Continuous chain x' = A x + B w_e, x = [gamma_1 .. gamma_r] (one column per channel):
-  ///   gamma_1' = K_1 (w_e - gamma_r),  gamma_i' = K_i (gamma_{i-1} - gamma_r).
-  static void continuous_chain(int r, const EstimatorGains& K, Eigen::Matrix<double, kN, kN>& A,
-                               Eigen::Matrix<double, kN, 1>& B) noexcept {
-    A.setZero();
-    B.setZero();
-    A(0, r - 1) -= K[0];
-    B(0) = K[0];
-    for (int i = 1; i < r; ++i) {
-      A(i, i - 1) += K[i];
-      A(i, r - 1) -= K[i];
-    }
-  }
   /// Ad = exp(A dt), Bd = int_0^dt exp(A s) ds B, from one exponential of the augmented
   /// matrix [[A, B], [0, 0]] dt, computed in T (double at construction, S on a dt change)
-  /// and stored in S. Only when dt changes; a fixed-rate loop pays it once.
+  /// and stored in S. Only when dt changes; a fixed-rate loop pays it once. The continuous
+  /// chain x' = A x + B w_e, x = [gamma_1 .. gamma_r] (one column per channel), is
+  ///   gamma_1' = K_1 (w_e - gamma_r),  gamma_i' = K_i (gamma_{i-1} - gamma_r);
+  /// its entries are +-K_i, so building it in T from K_i rounded to T is exact.
   template <class T>
-  void discretise(const Eigen::Matrix<T, kN, kN>& A, const Eigen::Matrix<T, kN, 1>& B, T dt) noexcept {
+  void discretise(T dt) noexcept {
+    Eigen::Matrix<T, kN, kN> A = Eigen::Matrix<T, kN, kN>::Zero();
+    Eigen::Matrix<T, kN, 1> B = Eigen::Matrix<T, kN, 1>::Zero();
+    A(0, r_ - 1) -= static_cast<T>(K_[0]);
+    B(0) = static_cast<T>(K_[0]);
+    for (int i = 1; i < r_; ++i) {
+      A(i, i - 1) += static_cast<T>(K_[i]);
+      A(i, r_ - 1) -= static_cast<T>(K_[i]);
+    }
     using Augmented = Eigen::Matrix<T, kN + 1, kN + 1>;
     Augmented M = Augmented::Zero();
     M.topLeftCorner(r_, r_) = A.topLeftCorner(r_, r_) * dt;
@@ -358,8 +351,8 @@ class WrenchEstimatorT {
   Matrix3 inertia_;  ///< I_b
   int r_ = 1;
   EstimatorGains K_{};
-  ChainMatrix A_, Ad_;
-  ChainVector B_, Bd_;
+  ChainMatrix Ad_;
+  ChainVector Bd_;
   S dt_cached_ = S(-1), inv_dt_ = S(0);
   std::array<Vector6, kN> gamma_;
   Vector6 w_hat_;
