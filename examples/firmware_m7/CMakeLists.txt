@@ -31,8 +31,8 @@ target_link_options(firmware_m7 PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an500
 set_target_properties(firmware_m7 PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an500.ld)
 
 # One translation unit per part, for its code size (arm-none-eabi-size on each object): the
-# controller and the allocator in float (the firmware's) and in double, the estimators.
-add_library(size_probes_float OBJECT size_controller.cpp size_allocator.cpp)
+# controller, the allocator and the estimators in float (the firmware's) and in double.
+add_library(size_probes_float OBJECT size_controller.cpp size_allocator.cpp size_estimator.cpp)
 target_compile_definitions(size_probes_float PRIVATE GEOFLIGHT_PROBE_SCALAR=float)
 add_library(size_probes_double OBJECT size_controller.cpp size_allocator.cpp size_estimator.cpp)
 target_compile_definitions(size_probes_double PRIVATE GEOFLIGHT_PROBE_SCALAR=double)

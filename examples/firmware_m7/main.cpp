@@ -78,12 +78,16 @@ int main() {
   report("firmware_m7: controller + allocation (float)", control_f, per_tick);
   report("firmware_m7: controller + allocation (double)", control_d, per_tick);
 
-  SysTickTimer estimation;
-  const long long estimate_nmg = units::estimate_hover_mass(estimation);  // 1e-9 kg
-  firmware::write("firmware_m7: estimated mass after 2 s of hover ");
-  firmware::write_int(estimate_nmg / 1000000);
-  firmware::write(" g\n");
-  report("firmware_m7: wrench + mass estimator", estimation, per_tick);
+  SysTickTimer estimation_f, estimation_d;
+  const long long mass_f = units::estimate_hover_mass<float>(estimation_f);  // 1e-9 kg
+  const long long mass_d = units::estimate_hover_mass<double>(estimation_d);
+  firmware::write("firmware_m7: estimated mass after 3 s of hover ");
+  firmware::write_int(mass_f / 1000000);
+  firmware::write(" g (float), ");
+  firmware::write_int(mass_d / 1000000);
+  firmware::write(" g (double)\n");
+  report("firmware_m7: wrench + mass estimator (float)", estimation_f, per_tick);
+  report("firmware_m7: wrench + mass estimator (double)", estimation_d, per_tick);
 
   firmware::write("firmware_m7: RAM of the objects (bytes): controller ");
   firmware::write_int(static_cast<long long>(units::kControllerFloatBytes));
@@ -94,9 +98,13 @@ int main() {
   firmware::write(" (float), ");
   firmware::write_int(static_cast<long long>(units::kAllocatorBytes));
   firmware::write(" (double); wrench estimator ");
+  firmware::write_int(static_cast<long long>(units::kWrenchEstimatorFloatBytes));
+  firmware::write(" (float), ");
   firmware::write_int(static_cast<long long>(units::kWrenchEstimatorBytes));
-  firmware::write(", mass estimator ");
+  firmware::write(" (double); mass estimator ");
+  firmware::write_int(static_cast<long long>(units::kMassEstimatorFloatBytes));
+  firmware::write(" (float), ");
   firmware::write_int(static_cast<long long>(units::kMassEstimatorBytes));
-  firmware::write("\n");
+  firmware::write(" (double)\n");
   return f.final_error_m < 0.01 && d.final_error_m < 0.01 ? 0 : 1;
 }

@@ -1,7 +1,7 @@
 // Timing of the flight loop's step calls on one core: controller (outer + inner +
-// allocation) on one fixed state and on a ring of varied ones, one RK4 plant step, one full
-// 1 kHz closed-loop step, and the latency distributions of 1e6 ring controller steps and of
-// 1e6 loop steps (p50, p99, p99.9, max in ns).
+// allocation) on one fixed state and on a ring of varied ones (in double and in float), one
+// RK4 plant step, one full 1 kHz closed-loop step, and the latency distributions of 1e6 ring
+// controller steps and of 1e6 loop steps (p50, p99, p99.9, max in ns).
 
 #include <benchmark/benchmark.h>
 
@@ -89,6 +89,28 @@ static void BM_ControllerStepRing(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ControllerStepRing);
+
+// The same ring through the single-precision controller and allocator (the ring converted to
+// float once, outside the timing), as a float flight computer runs them.
+static void BM_ControllerStepRingFloat(benchmark::State& state) {
+  const model::QuadrotorParams v = model::ardrone();
+  control::GeometricControllerF ctrl(v, control::ControllerParams{});
+  const model::AllocatorF alloc(v);
+  std::vector<state::RigidBodyStateF> xs;
+  std::vector<state::FlatReferenceF> refs;
+  for (const RingCase& c : controller_ring()) {
+    xs.push_back(c.x.cast<float>());
+    refs.push_back(c.ref.cast<float>());
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const control::ControllerOutputF& out = ctrl.update(xs[i], refs[i]);
+    i = (i + 1) & (xs.size() - 1);
+    const model::AllocationResultF r = alloc.allocate(out.wrench);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_ControllerStepRingFloat);
 
 // Each of 1e6 ring steps timed alone with steady_clock. clock_ns is the median of an empty
 // timed interval, the clock's own share of every sample (not subtracted).

@@ -179,7 +179,7 @@ TEST(ControllerFloat, TenMetreStepAtTheLimitsStaysWithinDoublesSensitivity) {
 // both take the same branch (the same limit flags) they agree on w^2 = speed^2, the quantity
 // they compute, to 64 float ulps of w2_max (the speeds themselves differ more near a stopped
 // rotor: sqrt is steep at 0). Demands within float's tolerance of the feasibility edge may
-// take the other branch in float; they are a thin band, under 1 % of these demands.
+// take the other branch in float; they are a thin band (1 of these 20 000 demands).
 TEST(ControllerFloat, AllocatorMatchesDouble) {
   const model::QuadrotorParams v = model::ardrone();
   const model::Allocator ad(v);
@@ -201,7 +201,7 @@ TEST(ControllerFloat, AllocatorMatchesDouble) {
     const model::RotorVector w2f = rf.speed_radps.cast<double>().cwiseAbs2(), w2d = rd.speed_radps.cwiseAbs2();
     EXPECT_LT((w2f - w2d).cwiseAbs().maxCoeff(), 64.0 * 1.19e-7 * w2_max) << i;
   }
-  EXPECT_LT(other_branch, 200) << compared;
+  EXPECT_LT(other_branch, 20) << compared;
   EXPECT_GT(compared, 19000);
 }
 

@@ -1,8 +1,9 @@
 # ctest `firmware_m7` (label firmware): cross-builds examples/firmware_m7 for a Cortex-M7 with
 # cmake/toolchains/cortex-m7.cmake, prints the sizes of the image and of the controller,
 # allocator and estimator objects, and flies it under QEMU's mps2-an500. It passes when the
-# firmware exits 0 (final position error below 1 cm, as on the host) and its estimate of the
-# payload-carrying ArDrone's mass is 1.82 kg within 2 g.
+# firmware exits 0 (final position error below 1 cm with the float and with the double
+# controller, as on the host) and both estimates of the payload-carrying ArDrone's mass are
+# 1.82 kg within 2 g.
 #   cmake -DSOURCE_DIR=<repo> -DWORK_DIR=<scratch> -P run_m7.cmake
 # Without the cross toolchain or QEMU it prints "geoflight-firmware-skip" (ctest: skipped);
 # ./scripts/test.sh installs both.
@@ -43,9 +44,11 @@ message("${out}")
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "firmware_m7 under QEMU exited ${rc} (0: final position error below 1 cm)")
 endif()
-if(NOT out MATCHES "estimated mass after 2 s of hover ([0-9]+) g")
-  message(FATAL_ERROR "firmware_m7 printed no mass estimate")
+if(NOT out MATCHES "estimated mass after 3 s of hover ([0-9]+) g \\(float\\), ([0-9]+) g \\(double\\)")
+  message(FATAL_ERROR "firmware_m7 printed no mass estimates")
 endif()
-if(CMAKE_MATCH_1 LESS 1818 OR CMAKE_MATCH_1 GREATER 1822)
-  message(FATAL_ERROR "firmware_m7 estimated ${CMAKE_MATCH_1} g, expected 1820 +- 2 g (1.52 kg + 0.3 kg payload)")
-endif()
+foreach(grams ${CMAKE_MATCH_1} ${CMAKE_MATCH_2})
+  if(grams LESS 1818 OR grams GREATER 1822)
+    message(FATAL_ERROR "firmware_m7 estimated ${grams} g, expected 1820 +- 2 g (1.52 kg + 0.3 kg payload)")
+  endif()
+endforeach()

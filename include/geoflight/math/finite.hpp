@@ -6,13 +6,19 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <type_traits>
 
 namespace geoflight::math {
 
 namespace detail {
-inline double finite_probe(double x) noexcept { return x; }
+// In the argument's own scalar: a float probe widened to double would put double
+// conversions into a float controller's cycle.
+template <typename T, typename = std::enable_if_t<std::is_arithmetic_v<T>>>
+T finite_probe(T x) noexcept {
+  return x;
+}
 template <typename Derived>
-double finite_probe(const Eigen::DenseBase<Derived>& x) noexcept {
+typename Derived::Scalar finite_probe(const Eigen::DenseBase<Derived>& x) noexcept {
   return x.sum();
 }
 }  // namespace detail
