@@ -44,6 +44,17 @@ void report(const char* what, const SysTickTimer& t, double per_tick) {
   firmware::write(" instructions each (QEMU icount)\n");
 }
 
+// " <f><unit> (float), <d><unit> (double)": one quantity in both precisions.
+void write_both(long long f, long long d, const char* unit) {
+  firmware::write(" ");
+  firmware::write_int(f);
+  firmware::write(unit);
+  firmware::write(" (float), ");
+  firmware::write_int(d);
+  firmware::write(unit);
+  firmware::write(" (double)");
+}
+
 }  // namespace
 
 int main() {
@@ -81,30 +92,24 @@ int main() {
   SysTickTimer estimation_f, estimation_d;
   const long long mass_f = units::estimate_hover_mass<float>(estimation_f);  // 1e-9 kg
   const long long mass_d = units::estimate_hover_mass<double>(estimation_d);
-  firmware::write("firmware_m7: estimated mass after 3 s of hover ");
-  firmware::write_int(mass_f / 1000000);
-  firmware::write(" g (float), ");
-  firmware::write_int(mass_d / 1000000);
-  firmware::write(" g (double)\n");
+  firmware::write("firmware_m7: estimated mass after 3 s of hover");
+  write_both(mass_f / 1000000, mass_d / 1000000, " g");
+  firmware::write("\n");
   report("firmware_m7: wrench + mass estimator (float)", estimation_f, per_tick);
   report("firmware_m7: wrench + mass estimator (double)", estimation_d, per_tick);
 
-  firmware::write("firmware_m7: RAM of the objects (bytes): controller ");
-  firmware::write_int(static_cast<long long>(units::kControllerFloatBytes));
-  firmware::write(" (float), ");
-  firmware::write_int(static_cast<long long>(units::kControllerBytes));
-  firmware::write(" (double); allocator ");
-  firmware::write_int(static_cast<long long>(units::kAllocatorFloatBytes));
-  firmware::write(" (float), ");
-  firmware::write_int(static_cast<long long>(units::kAllocatorBytes));
-  firmware::write(" (double); wrench estimator ");
-  firmware::write_int(static_cast<long long>(units::kWrenchEstimatorFloatBytes));
-  firmware::write(" (float), ");
-  firmware::write_int(static_cast<long long>(units::kWrenchEstimatorBytes));
-  firmware::write(" (double); mass estimator ");
-  firmware::write_int(static_cast<long long>(units::kMassEstimatorFloatBytes));
-  firmware::write(" (float), ");
-  firmware::write_int(static_cast<long long>(units::kMassEstimatorBytes));
-  firmware::write(" (double)\n");
+  using units::kAllocatorBytes, units::kAllocatorFloatBytes, units::kControllerBytes, units::kControllerFloatBytes;
+  using units::kMassEstimatorBytes, units::kMassEstimatorFloatBytes, units::kWrenchEstimatorBytes,
+      units::kWrenchEstimatorFloatBytes;
+  const auto bytes = [](std::size_t n) { return static_cast<long long>(n); };
+  firmware::write("firmware_m7: RAM of the objects (bytes): controller");
+  write_both(bytes(kControllerFloatBytes), bytes(kControllerBytes), "");
+  firmware::write("; allocator");
+  write_both(bytes(kAllocatorFloatBytes), bytes(kAllocatorBytes), "");
+  firmware::write("; wrench estimator");
+  write_both(bytes(kWrenchEstimatorFloatBytes), bytes(kWrenchEstimatorBytes), "");
+  firmware::write("; mass estimator");
+  write_both(bytes(kMassEstimatorFloatBytes), bytes(kMassEstimatorBytes), "");
+  firmware::write("\n");
   return f.final_error_m < 0.01 && d.final_error_m < 0.01 ? 0 : 1;
 }
