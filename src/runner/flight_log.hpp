@@ -9,8 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "geoflight/control/geometric_controller.hpp"
-#include "geoflight/estimation/mass_estimator.hpp"
-#include "geoflight/estimation/wrench_estimator.hpp"
+#include "onboard_estimation.hpp"
 #include "geoflight/io/csv_log.hpp"
 #include "geoflight/planning/apf.hpp"
 #include "geoflight/state/rigid_body_state.hpp"
@@ -25,8 +24,7 @@ struct LogSample {
   Eigen::Quaterniond q;                     ///< x->R as a quaternion
   const state::FlatReference* ref = nullptr;
   const control::ControllerOutput* out = nullptr;
-  const estimation::WrenchEstimator* wrench = nullptr;  ///< with the estimator's columns
-  const estimation::MassEstimator* mass = nullptr;      ///< with the estimator's columns
+  const EstimatorReadout* estimator = nullptr;  ///< with the estimator's columns
   const planning::ApfForce* force = nullptr;            ///< with the APF's columns
   double clearance_m = 0.0;                 ///< -1 without obstacles
 };

@@ -25,7 +25,8 @@ class FlightStatistics {
       max_jerk_sq_ = std::max({max_jerk_sq_, ref.j.squaredNorm(), (ref.a - a_prev).squaredNorm() / (dt_ref_s_ * dt_ref_s_)});
   }
   /// One control cycle: the commanded thrust and what the allocation could not give.
-  void add_control_cycle(double u_T_N, const model::AllocationResult& cmd) noexcept {
+  template <class S>
+  void add_control_cycle(double u_T_N, const model::AllocationResultT<S>& cmd) noexcept {
     ++control_cycles_;
     saturated_cycles_ += cmd.saturated();
     thrust_saturated_cycles_ += cmd.thrust_limited;

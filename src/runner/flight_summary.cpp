@@ -52,7 +52,7 @@ void explain_stuck(const scenario::Scenario& sc, const Summary& s, const Mission
 }  // namespace
 
 Summary summarize(const scenario::Scenario& sc, const FlightEnd& end, const FlightStatistics& stats,
-                  const FlightMonitor& monitor, const Mission& mission, const OnboardEstimation* estimation,
+                  const FlightMonitor& monitor, const Mission& mission, const EstimatorReadout* estimation,
                   bool envelope) {
   Summary s;
   s.scenario = sc.name;
@@ -73,8 +73,7 @@ Summary summarize(const scenario::Scenario& sc, const FlightEnd& end, const Flig
   s.sim_time_s = end.sim_time_s;
   s.steps = end.steps;
   if (estimation) {
-    const estimation::MassEstimator& m = estimation->mass();
-    s.estimated_mass_kg = m.has_estimate() ? m.mass_kg() : m.raw_mass_kg();
+    s.estimated_mass_kg = estimation->has_estimate ? estimation->mass_kg : estimation->raw_mass_kg;
   }
   s.true_mass_kg = sc.plant.mass_kg;
   if (monitor.time_to_goal_s() >= 0.0) s.time_to_goal_s = monitor.time_to_goal_s();
@@ -84,6 +83,7 @@ Summary summarize(const scenario::Scenario& sc, const FlightEnd& end, const Flig
   s.torque_saturated_fraction = stats.torque_saturated_fraction();
   s.ground_touches = monitor.ground_touches();
   s.actuators = sc.ideal_actuators ? "ideal" : "rotors";
+  s.onboard_precision = sc.onboard_precision == scenario::Scenario::Precision::kFloat ? "float" : "double";
   s.control_step_us = stats.control_step_us();
   summarize_mission(sc, mission, envelope, s);
   s.status_detail = status_detail(sc, s, monitor, mission);

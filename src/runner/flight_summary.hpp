@@ -23,7 +23,7 @@ struct FlightEnd {
 /// Every key of summary.json but wall_time_s and real_time_factor. `estimation` is null
 /// without the estimator; `envelope`: the mission's flight envelope is on.
 Summary summarize(const scenario::Scenario& sc, const FlightEnd& end, const FlightStatistics& stats,
-                  const FlightMonitor& monitor, const Mission& mission, const OnboardEstimation* estimation,
+                  const FlightMonitor& monitor, const Mission& mission, const EstimatorReadout* estimation,
                   bool envelope);
 
 /// summary.json's status_detail: why the flight ended so, then the rotor limits, ground touches

@@ -3,7 +3,8 @@
 //   mission set-up and reference    mission.hpp (mission_setup.cpp, mission_reference.cpp),
 //                                   online_sensing.hpp (apf_online's lidar, altimeter, map)
 //   fault injection                 fault_injection.hpp
-//   controller and allocation       here (control_cycle)
+//   controller and allocation       here (control_cycle), in the on-board scalar S
+//                                   (controller.precision; the plant is double)
 //   on-board estimators             onboard_estimation.hpp
 //   flight monitor (exit status)    flight_monitor.hpp
 //   statistics                      flight_statistics.hpp
@@ -14,6 +15,7 @@
 
 #include <chrono>
 #include <optional>
+#include <type_traits>
 
 #include "fault_injection.hpp"
 #include "flight_log.hpp"
@@ -46,7 +48,11 @@ std::optional<model::FlightEnvelope> mission_envelope(const scenario::Scenario& 
   return model::flight_envelope(sc.vehicle, sc.mission.limits);
 }
 
-/// The loop and its parts, built before the first step (everything that allocates).
+/// The loop and its parts, built before the first step (everything that allocates). S is the
+/// scalar of the on-board software (controller, allocation, estimators); with S = float each
+/// control cycle reads a float copy of the measurement and the reference, and the plant gets
+/// the float command back in double.
+template <class S>
 class ClosedLoop {
  public:
   ClosedLoop(const scenario::Scenario& sc, const RunOptions& options, RunResult& result);
@@ -54,8 +60,8 @@ class ClosedLoop {
   /// Flies to the end or to the first exit condition; how it ended.
   FlightEnd fly();
   Summary summarize(const FlightEnd& end) const {
-    return detail::summarize(sc_, end, stats_, monitor_, mission_, estimation_ ? &*estimation_ : nullptr,
-                             envelope_.has_value());
+    const std::optional<EstimatorReadout> est = estimation_ ? std::make_optional(estimation_->readout()) : std::nullopt;
+    return detail::summarize(sc_, end, stats_, monitor_, mission_, est ? &*est : nullptr, envelope_.has_value());
   }
   /// apf_online: the map's occupied voxel centres at the end.
   void map_voxels(std::vector<Eigen::Vector3d>& out) const {
@@ -64,8 +70,17 @@ class ClosedLoop {
 
  private:
   ExitStatus step(long long k);
-  const control::ControllerOutput& control_cycle(const state::RigidBodyState& x);
+  void control_cycle(const state::RigidBodyState& x);
+  const control::ControllerOutputT<S>& controller_update(const state::RigidBodyState& x_measured);
   void log_row(double t_next);
+
+  static constexpr bool kDouble = std::is_same_v<S, double>;
+  /// v in double: itself for the double loop (no copy), else a cast.
+  template <class T>
+  static decltype(auto) in_double(const T& v) {
+    if constexpr (kDouble) return (v);
+    else return v.template cast<double>();
+  }
 
   const scenario::Scenario& sc_;
   const RunOptions& options_;
@@ -78,21 +93,25 @@ class ClosedLoop {
   // The controller keeps its own command limits (from the rotors) with ideal actuators too: an
   // unbounded torque from the snap of a raw APF fit (filter off, every waypoint: 1e5 N m)
   // spins the body faster than any fixed-step integrator follows.
-  control::GeometricController ctrl_;
-  const model::Allocator alloc_;
+  control::GeometricControllerT<S> ctrl_;
+  const model::AllocatorT<S> alloc_;
   QuadrotorSim plant_;
   const int inner_every_, outer_every_;
-  std::optional<OnboardEstimation> estimation_;
+  std::optional<OnboardEstimation<S>> estimation_;
   FlightLog log_;
   FlightStatistics stats_;
   FlightMonitor monitor_;
   FaultInjection faults_;
   StepPhase planner_phase_, inner_phase_, outer_phase_, log_phase_, progress_phase_;
   state::FlatReference ref_;
-  model::AllocationResult cmd_;
+  model::AllocationResultT<S> cmd_;
+  // The float loop's copies (unused by the double loop).
+  state::RigidBodyStateT<S> x_onboard_;
+  state::FlatReferenceT<S> ref_onboard_;
 };
 
-ClosedLoop::ClosedLoop(const scenario::Scenario& sc, const RunOptions& options, RunResult& result)
+template <class S>
+ClosedLoop<S>::ClosedLoop(const scenario::Scenario& sc, const RunOptions& options, RunResult& result)
     : sc_(sc),
       options_(options),
       result_(result),
@@ -106,7 +125,7 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& sc, const RunOptions& options, 
       plant_(sc.plant, sc.sim),
       inner_every_(steps_per(sc.controller.inner_rate_hz, dt_)),
       outer_every_(steps_per(sc.controller.outer_rate_hz, dt_)),
-      estimation_(sc.estimator.enabled ? std::make_optional<OnboardEstimation>(sc, dt_ * inner_every_) : std::nullopt),
+      estimation_(sc.estimator.enabled ? std::make_optional<OnboardEstimation<S>>(sc, dt_ * inner_every_) : std::nullopt),
       log_(result.log, sc.estimator.enabled, sc.mission.kind != scenario::MissionKind::kWaypoints,
            static_cast<std::size_t>(n_steps_ / steps_per(sc.log_rate_hz, dt_) + 2)),
       stats_(n_steps_, dt_, mission_.dynamic() && !envelope_ ? mission_.planner_every() * dt_ : dt_),
@@ -117,11 +136,12 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& sc, const RunOptions& options, 
       outer_phase_(outer_every_),
       log_phase_(steps_per(sc.log_rate_hz, dt_)),
       progress_phase_(std::max<long long>(1, n_steps_ / 100)),
-      cmd_(alloc_.allocate(state::Wrench{0.0, Eigen::Vector3d::Zero()})) {
+      cmd_(alloc_.allocate(state::WrenchT<S>{S(0), Eigen::Matrix<S, 3, 1>::Zero()})) {
   plant_.reset(sc.start);
 }
 
-FlightEnd ClosedLoop::fly() {
+template <class S>
+FlightEnd ClosedLoop<S>::fly() {
   long long k = 0;
   ExitStatus status = ExitStatus::kFlying;
   for (; k < n_steps_; ++k) {
@@ -144,7 +164,8 @@ FlightEnd ClosedLoop::fly() {
 
 // One step k, t = k dt: sensing -> reference -> controller -> allocation -> plant ->
 // estimators (for the next cycle) -> monitor -> log.
-ExitStatus ClosedLoop::step(long long k) {
+template <class S>
+ExitStatus ClosedLoop<S>::step(long long k) {
   const double t = k * dt_;
   faults_.rotors.apply(t, plant_);
   const state::RigidBodyState& truth = plant_.state();
@@ -161,8 +182,8 @@ ExitStatus ClosedLoop::step(long long k) {
 
   // 3. Plant.
   const Eigen::Vector3d p_before = truth.p;
-  if (sc_.ideal_actuators) plant_.step_wrench(cmd_.achieved, sc_.disturbances);
-  else plant_.step(cmd_.speed_radps, sc_.disturbances);
+  if (sc_.ideal_actuators) plant_.step_wrench(in_double(cmd_.achieved), sc_.disturbances);
+  else plant_.step(in_double(cmd_.speed_radps), sc_.disturbances);
   const state::RigidBodyState& xn = plant_.state();
   monitor_.track_ground_contact(plant_.in_ground_contact(), xn.p, t + dt_);
 
@@ -172,25 +193,27 @@ ExitStatus ClosedLoop::step(long long k) {
   } else if (estimation_ && inner_phase_.last()) {
     estimation::WrenchEstimatorInput in;
     faults_.state_noise.estimator_input(xn, in);
-    estimation_->update(in, sc_.ideal_actuators ? cmd_.achieved : alloc_.wrench_from_speeds(xn.rotor_speed_radps), ctrl_);
+    estimation_->update(in, sc_.ideal_actuators ? cmd_.achieved : alloc_.wrench_from_speeds(xn.rotor_speed_radps.template cast<S>()),
+                        ctrl_);
   }
 
   // 5. Monitor: the exit conditions, goals, tracking.
   const ExitStatus status = monitor_.in_flight(xn);
   if (status != ExitStatus::kFlying) return status;
   if (monitor_.track_goal(xn.p, t + dt_)) mission_.set_goal(monitor_.current_goal());
-  stats_.add_tracking(k, (p_before - ref_.p).squaredNorm(), ctrl_.output().R_d, xn.R);
+  stats_.add_tracking(k, (p_before - ref_.p).squaredNorm(), in_double(ctrl_.output().R_d), xn.R);
 
   // 6. Log.
   if (log_phase_.last()) log_row(t + dt_);
   return ExitStatus::kFlying;
 }
 
-const control::ControllerOutput& ClosedLoop::control_cycle(const state::RigidBodyState& x) {
+template <class S>
+void ClosedLoop<S>::control_cycle(const state::RigidBodyState& x_measured) {
   // The clock is read on one cycle in 16: enough for the mean, cheap for the loop.
   const bool timed = (stats_.control_cycles() & 15) == 0;
   const auto c0 = timed ? Clock::now() : Clock::time_point{};
-  const control::ControllerOutput& out = outer_phase_.first() ? ctrl_.update(x, ref_) : ctrl_.update_inner(x);
+  const control::ControllerOutputT<S>& out = controller_update(x_measured);
   if (sc_.ideal_actuators) {
     cmd_.achieved = out.wrench;
   } else {
@@ -198,21 +221,37 @@ const control::ControllerOutput& ClosedLoop::control_cycle(const state::RigidBod
     ctrl_.set_achieved_thrust(cmd_.achieved.u_T_N);  // e_p'' with the thrust the rotors give
   }
   if (timed) stats_.add_control_time(std::chrono::duration<double>(Clock::now() - c0).count());
-  stats_.add_control_cycle(out.wrench.u_T_N, cmd_);
-  return out;
+  stats_.add_control_cycle(static_cast<double>(out.wrench.u_T_N), cmd_);
 }
 
-void ClosedLoop::log_row(double t_next) {
+template <class S>
+const control::ControllerOutputT<S>& ClosedLoop<S>::controller_update(const state::RigidBodyState& x_measured) {
+  const bool outer = outer_phase_.first();
+  if constexpr (kDouble) {
+    return outer ? ctrl_.update(x_measured, ref_) : ctrl_.update_inner(x_measured);
+  } else {
+    x_onboard_ = x_measured.template cast<S>();
+    if (!outer) return ctrl_.update_inner(x_onboard_);
+    ref_onboard_ = ref_.template cast<S>();
+    return ctrl_.update(x_onboard_, ref_onboard_);
+  }
+}
+
+template <class S>
+void ClosedLoop<S>::log_row(double t_next) {
   const state::RigidBodyState& x = plant_.state();
   LogSample s;
   s.t_s = t_next;
   s.x = &x;
   s.q = Eigen::Quaterniond(x.R);
   s.ref = &ref_;
-  s.out = &ctrl_.output();
+  control::ControllerOutput out_double;
+  if constexpr (kDouble) s.out = &ctrl_.output();
+  else out_double = ctrl_.output().template cast<double>(), s.out = &out_double;
+  EstimatorReadout est;
   if (estimation_) {
-    s.wrench = &estimation_->wrench();
-    s.mass = &estimation_->mass();
+    est = estimation_->readout();
+    s.estimator = &est;
   }
   if (sc_.mission.kind != scenario::MissionKind::kWaypoints) {
     s.force = &mission_.force_at(x.p, monitor_.current_goal());
@@ -221,15 +260,21 @@ void ClosedLoop::log_row(double t_next) {
   log_.write(s);
 }
 
+template <class S>
+void fly(const scenario::Scenario& sc, const RunOptions& options, RunResult& result) {
+  ClosedLoop<S> loop(sc, options, result);
+  const FlightEnd end = loop.fly();
+  result.summary = loop.summarize(end);
+  loop.map_voxels(result.map_voxels);
+}
+
 }  // namespace
 
 RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
   const auto wall_start = Clock::now();
   RunResult result;
-  ClosedLoop loop(sc, options, result);
-  const FlightEnd end = loop.fly();
-  result.summary = loop.summarize(end);
-  loop.map_voxels(result.map_voxels);
+  if (sc.onboard_precision == scenario::Scenario::Precision::kFloat) fly<float>(sc, options, result);
+  else fly<double>(sc, options, result);
   Summary& s = result.summary;
   s.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
   s.real_time_factor = s.wall_time_s > 0.0 ? s.sim_time_s / s.wall_time_s : 0.0;

@@ -61,6 +61,7 @@ std::string Summary::to_json() const {
   j["torque_saturated_fraction"] = number(torque_saturated_fraction);
   j["ground_touches"] = ground_touches;
   j["actuators"] = actuators;
+  j["onboard_precision"] = onboard_precision;
   j["retimed_duration_factor"] = optional(retimed_duration_factor);
   j["reference_guard_cycles"] = optional(reference_guard_cycles);
   j["occupied_voxels"] = optional(occupied_voxels);

@@ -29,6 +29,7 @@ void read_vehicle_and_loop(const Section& top, Scenario& sc) {
   }
   if (const std::optional<Section> c = top.optional_child("controller")) {
     sc.controller = detail::read_controller(*c, sc.controller);
+    sc.onboard_precision = detail::read_controller_precision(*c);
     c->finish();
   }
   if (const std::optional<Section> s = top.optional_child("simulator")) {

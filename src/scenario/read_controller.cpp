@@ -23,6 +23,11 @@ control::ControllerParams read_controller(const Section& c, control::ControllerP
   return cp;
 }
 
+Scenario::Precision read_controller_precision(const Section& c) {
+  return c.choice("precision", {"double", "float"}, "double") == "float" ? Scenario::Precision::kFloat
+                                                                          : Scenario::Precision::kDouble;
+}
+
 void check_controller_rates(const Section& top, const Scenario& sc) {
   for (const char* key : {"outer_rate_hz", "inner_rate_hz"}) {
     const double rate = std::string(key) == "outer_rate_hz" ? sc.controller.outer_rate_hz : sc.controller.inner_rate_hz;

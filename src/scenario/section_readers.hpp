@@ -24,6 +24,7 @@ void read_plant(const Section& s, Scenario& sc);
 
 // controller: (read_controller.cpp)
 control::ControllerParams read_controller(const Section& s, control::ControllerParams base);
+Scenario::Precision read_controller_precision(const Section& s);  ///< controller.precision
 /// The loop runs at the plant step; a controller rate it cannot divide evenly is an error.
 void check_controller_rates(const Section& top, const Scenario& sc);
 

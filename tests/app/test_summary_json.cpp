@@ -21,7 +21,7 @@ TEST(SummaryJson, WritesEveryKeyInTheDocumentedOrder) {
       "max_attitude_error_rad", "max_thrust_N", "saturated_fraction", "sim_time_s", "wall_time_s",
       "real_time_factor", "steps", "estimated_mass_kg", "true_mass_kg", "max_repulsive_force", "path_length_m",
       "time_to_goal_s", "max_desired_acceleration_mps2", "max_desired_jerk_mps3", "thrust_saturated_fraction",
-      "torque_saturated_fraction", "ground_touches", "actuators", "retimed_duration_factor",
+      "torque_saturated_fraction", "ground_touches", "actuators", "onboard_precision", "retimed_duration_factor",
       "reference_guard_cycles", "occupied_voxels", "local_minima_escaped", "lidar_scan_us", "map_update_us",
       "apf_query_us", "control_step_us"};
   const std::string j = Summary{}.to_json();

@@ -95,6 +95,23 @@ struct ControllerOutputT {
   Vector3 omega_d = Vector3::Zero();        ///< in the R_d frame, rad/s
   Vector3 omega_dot_d = Vector3::Zero();    ///< in the R_d frame, rad/s^2
   std::uint32_t status = kStatusOk;
+
+  /// The same output in scalar T (a float controller's output for a double log, say).
+  template <class T>
+  ControllerOutputT<T> cast() const noexcept {
+    ControllerOutputT<T> o;
+    o.wrench = wrench.template cast<T>();
+    o.e_p = e_p.template cast<T>();
+    o.e_v = e_v.template cast<T>();
+    o.e_R = e_R.template cast<T>();
+    o.e_omega = e_omega.template cast<T>();
+    o.F_d = F_d.template cast<T>();
+    o.R_d = R_d.template cast<T>();
+    o.omega_d = omega_d.template cast<T>();
+    o.omega_dot_d = omega_dot_d.template cast<T>();
+    o.status = status;
+    return o;
+  }
 };
 using ControllerOutput = ControllerOutputT<double>;
 using ControllerOutputF = ControllerOutputT<float>;

@@ -44,6 +44,7 @@ struct Summary {
   double torque_saturated_fraction = 0.0;     ///< control cycles with a torque axis limited
   int ground_touches = 0;                     ///< touch-downs after take-off, landings excepted
   std::string actuators = "rotors";           ///< rotors or ideal (plant.actuators)
+  std::string onboard_precision = "double";   ///< double or float (controller.precision)
   std::optional<double> retimed_duration_factor;    ///< offline: duration after / before the re-timing
   std::optional<long long> reference_guard_cycles;  ///< dynamic planners: cycles the clearance or ground guard acted
   double control_step_us = 0.0;               ///< mean wall time of controller + allocation

@@ -141,6 +141,11 @@ struct Scenario {
   /// lag; the paper's Simulink); rotors (default): the plant's rotors produce it.
   bool ideal_actuators = false;
   control::ControllerParams controller;
+  /// controller.precision: the scalar of the on-board software (controller, allocation and
+  /// estimators): double, or float as single-precision flight firmware runs it, reading a
+  /// float copy of the state each cycle. The plant is double either way.
+  enum class Precision { kDouble, kFloat };
+  Precision onboard_precision = Precision::kDouble;
   sim::SimParams sim;
   double duration_s = 20.0;
   state::RigidBodyState start;
