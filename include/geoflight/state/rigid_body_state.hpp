@@ -9,8 +9,8 @@
 namespace geoflight::state {
 
 /// Full plant state. World frame NED for p and v; R is body(FRD)-to-world; omega in body. S
-/// is the scalar: the plant integrates in double, a single-precision controller reads a
-/// float copy (cast<float>()).
+/// is the scalar: the double plant integrates in double and a single-precision controller
+/// reads a float copy (cast<float>()); the float plant (sim::QuadrotorSimF) integrates it in float.
 template <class S>
 struct RigidBodyStateT {
   using Vector3 = Eigen::Matrix<S, 3, 1>;
@@ -36,10 +36,20 @@ struct RigidBodyStateT {
 using RigidBodyState = RigidBodyStateT<double>;
 using RigidBodyStateF = RigidBodyStateT<float>;
 
-/// External force (world frame) and torque (body frame): the f_e, tau_e of eq. (5).
-struct ExternalWrench {
-  Eigen::Vector3d f_e_N = Eigen::Vector3d::Zero();
-  Eigen::Vector3d tau_e_Nm = Eigen::Vector3d::Zero();
+/// External force (world frame) and torque (body frame): the f_e, tau_e of eq. (5), in the
+/// scalar S of the plant that applies them.
+template <class S>
+struct ExternalWrenchT {
+  Eigen::Matrix<S, 3, 1> f_e_N = Eigen::Matrix<S, 3, 1>::Zero();
+  Eigen::Matrix<S, 3, 1> tau_e_Nm = Eigen::Matrix<S, 3, 1>::Zero();
+
+  template <class T>
+  ExternalWrenchT<T> cast() const noexcept {
+    return {f_e_N.template cast<T>(), tau_e_Nm.template cast<T>()};
+  }
 };
+
+using ExternalWrench = ExternalWrenchT<double>;
+using ExternalWrenchF = ExternalWrenchT<float>;
 
 }  // namespace geoflight::state
