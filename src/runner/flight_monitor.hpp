@@ -4,7 +4,9 @@
 // (a non-finite state or |p| > 1e5 m) and collision (clearance <= 0 against the true world)
 // stop the run; goals are counted as they are reached and ground touches as they happen. At
 // the end: success (every goal reached and the final error within the tolerance), stuck (a
-// planner stalled in a local minimum), else timeout.
+// planner stalled in a local minimum), else timeout. A flight whose mission is over (every
+// goal reached, the scripted events past, the last goal held for mission.settle_s) ends
+// there, a success, unless mission.stop_when_done is off.
 
 #include <algorithm>
 #include <cmath>
@@ -45,6 +47,24 @@ class FlightMonitor {
     if (goal_index_ == goals_.size()) time_to_goal_s_ = t_s;
     return goal_index_ < goals_.size();
   }
+  /// True when the mission is over at time t with the vehicle at p: every goal reached, t at
+  /// or after the last scripted event, the on-board estimation settled (`estimation_settled`:
+  /// its mass estimate has converged, or there is no estimator), and p held within the
+  /// tolerance of the last goal for settle_s since (the hold restarts whenever one fails).
+  bool mission_over(const Eigen::Vector3d& p, double t_s, bool estimation_settled) noexcept {
+    if (!stop_when_done_ || !estimation_settled || goal_index_ < goals_.size() || t_s < hold_from_s_ ||
+        (p - goals_.back()).squaredNorm() >= goal_tolerance_sq_) {
+      held_since_s_ = -1.0;
+      return false;
+    }
+    if (held_since_s_ < 0.0) held_since_s_ = t_s;
+    if (t_s - held_since_s_ < settle_s_ - 1e-9) return false;  // 1e-9: t is a multiple of dt
+    mission_done_s_ = t_s;
+    return true;
+  }
+  /// When mission_over() first held (< 0: never).
+  double mission_done_s() const noexcept { return mission_done_s_; }
+
   /// Counts a touch-down at time t after lift-off that is not a landing at the current goal.
   void track_ground_contact(bool in_contact, const Eigen::Vector3d& p, double t_s) noexcept {
     if (in_contact && airborne_ && !was_in_contact_) touched_down(p, t_s);
@@ -80,6 +100,9 @@ class FlightMonitor {
   double goal_tolerance_m_, goal_tolerance_sq_, vehicle_radius_m_;
   std::size_t goal_index_ = 0;
   double time_to_goal_s_ = -1.0;
+  bool stop_when_done_;
+  double settle_s_, hold_from_s_;  ///< hold_from_s_: the last scripted event (s)
+  double held_since_s_ = -1.0, mission_done_s_ = -1.0;
   double clearance_m_ = INFINITY, min_clearance_m_ = INFINITY;
   bool airborne_ = false, was_in_contact_ = false;
   int ground_touches_ = 0;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "geoflight/model/allocation.hpp"
 #include "geoflight/state/flat_reference.hpp"
@@ -12,11 +13,13 @@ namespace geoflight::sim::detail {
 
 class FlightStatistics {
  public:
-  /// n_steps of dt; the steady state is the last 2 s. The reference's jerk is its own where
-  /// it has one, else the change of a_d over dt_ref, the period at which it changes (a held,
-  /// differenced a_d steps once a planner cycle).
+  /// At most n_steps of dt; the steady state is the last 2 s flown, however the flight ends
+  /// (a ring of the last 2 s of samples). The reference's jerk is its own where it has one,
+  /// else the change of a_d over dt_ref, the period at which it changes (a held, differenced
+  /// a_d steps once a planner cycle).
   FlightStatistics(long long n_steps, double dt_s, double dt_ref_s)
-      : tail_from_(n_steps - static_cast<long long>(std::llround(2.0 / dt_s))), dt_ref_s_(dt_ref_s) {}
+      : tail_(static_cast<std::size_t>(std::max(1LL, std::min(n_steps, std::llround(2.0 / dt_s))))),
+        dt_ref_s_(dt_ref_s) {}
 
   /// The reference of step k, `a_prev` the previous step's a_d.
   void add_reference(long long k, const state::FlatReference& ref, const Eigen::Vector3d& a_prev) noexcept {
@@ -40,13 +43,10 @@ class FlightStatistics {
   }
   /// Step k's tracking: e_p2 = |p - p_d|^2 for the state the reference was meant for, and the
   /// attitude error from R_d and the new R.
-  void add_tracking(long long k, double e_p2, const Eigen::Matrix3d& R_d, const Eigen::Matrix3d& R) noexcept {
+  void add_tracking(double e_p2, const Eigen::Matrix3d& R_d, const Eigen::Matrix3d& R) noexcept {
     err_sq_sum_ += e_p2;
+    tail_[static_cast<std::size_t>(err_samples_ % static_cast<long long>(tail_.size()))] = e_p2;
     ++err_samples_;
-    if (k >= tail_from_) {
-      tail_err_sq_ += e_p2;
-      ++tail_samples_;
-    }
     max_err_sq_ = std::max(max_err_sq_, e_p2);
     min_attitude_cos_ = std::min(min_attitude_cos_, 0.5 * (R_d.cwiseProduct(R).sum() - 1.0));  // tr(R_d^T R)
   }
@@ -54,7 +54,12 @@ class FlightStatistics {
   long long control_cycles() const noexcept { return control_cycles_; }
   double rms_position_error_m() const { return err_samples_ ? std::sqrt(err_sq_sum_ / err_samples_) : 0.0; }
   double steady_state_position_error_m() const {
-    return tail_samples_ ? std::sqrt(tail_err_sq_ / tail_samples_) : rms_position_error_m();
+    // Summed oldest first, as the samples came.
+    const long long n = static_cast<long long>(tail_.size());
+    const long long first = std::max(0LL, err_samples_ - n);
+    double sum = 0.0;
+    for (long long i = first; i < err_samples_; ++i) sum += tail_[static_cast<std::size_t>(i % n)];
+    return err_samples_ > first ? std::sqrt(sum / static_cast<double>(err_samples_ - first)) : 0.0;
   }
   double max_position_error_m() const { return std::sqrt(max_err_sq_); }
   double max_attitude_error_rad() const { return std::acos(std::clamp(min_attitude_cos_, -1.0, 1.0)); }
@@ -71,10 +76,10 @@ class FlightStatistics {
     return control_cycles_ ? static_cast<double>(cycles) / control_cycles_ : 0.0;
   }
 
-  long long tail_from_;
+  std::vector<double> tail_;  ///< e_p2 of the last 2 s, a ring indexed by sample count
   double dt_ref_s_;
-  double err_sq_sum_ = 0.0, tail_err_sq_ = 0.0, max_err_sq_ = 0.0;
-  long long err_samples_ = 0, tail_samples_ = 0;
+  double err_sq_sum_ = 0.0, max_err_sq_ = 0.0;
+  long long err_samples_ = 0;
   double min_attitude_cos_ = 1.0;  ///< cos of the largest attitude error, read as an angle at the end
   double max_ad_sq_ = 0.0, max_jerk_sq_ = 0.0, max_thrust_N_ = 0.0;
   long long control_cycles_ = 0, saturated_cycles_ = 0, thrust_saturated_cycles_ = 0, torque_saturated_cycles_ = 0;

@@ -71,6 +71,8 @@ Summary summarize(const scenario::Scenario& sc, const FlightEnd& end, const Flig
   s.max_thrust_N = stats.max_thrust_N();
   s.saturated_fraction = stats.saturated_fraction();
   s.sim_time_s = end.sim_time_s;
+  s.duration_s = end.duration_s;
+  if (monitor.mission_done_s() >= 0.0) s.mission_done_s = monitor.mission_done_s();
   s.steps = end.steps;
   if (estimation) {
     s.estimated_mass_kg = estimation->has_estimate ? estimation->mass_kg : estimation->raw_mass_kg;

@@ -17,6 +17,7 @@ struct FlightEnd {
   ExitStatus status = ExitStatus::kTimeout;
   long long steps = 0;          ///< plant steps taken
   double sim_time_s = 0.0;
+  double duration_s = 0.0;  ///< asked
   Eigen::Vector3d final_position_m = Eigen::Vector3d::Zero();
 };
 

@@ -67,6 +67,10 @@ class OnboardEstimation {
     if (settings_.adapt_mass && mass_.converged()) ctrl.set_mass(mass_.mass_kg());
   }
 
+  /// The mass estimate has converged (the mission waits for it, and with adapt_mass the
+  /// controller flies the converged mass from then on).
+  bool settled() const noexcept { return mass_.has_estimate(); }
+
   EstimatorReadout readout() const {
     EstimatorReadout r;
     r.f_e_hat_N = wrench_.force_world_N().template cast<double>();

@@ -157,6 +157,7 @@ FlightEnd ClosedLoop<S>::fly() {
   FlightEnd end;
   end.steps = k;
   end.sim_time_s = k * dt_;
+  end.duration_s = n_steps_ * dt_;
   end.final_position_m = plant_.state().p;
   end.status = status != ExitStatus::kFlying ? status : monitor_.at_end(end.final_position_m, mission_.planner_stuck);
   return end;
@@ -201,11 +202,13 @@ ExitStatus ClosedLoop<S>::step(long long k) {
   const ExitStatus status = monitor_.in_flight(xn);
   if (status != ExitStatus::kFlying) return status;
   if (monitor_.track_goal(xn.p, t + dt_)) mission_.set_goal(monitor_.current_goal());
-  stats_.add_tracking(k, (p_before - ref_.p).squaredNorm(), in_double(ctrl_.output().R_d), xn.R);
+  stats_.add_tracking((p_before - ref_.p).squaredNorm(), in_double(ctrl_.output().R_d), xn.R);
 
-  // 6. Log.
+  // 6. Log, then the end of the mission (after the log, so that a flight that stops early
+  // logs what the whole-duration flight logs up to there).
   if (log_phase_.last()) log_row(t + dt_);
-  return ExitStatus::kFlying;
+  const bool estimation_settled = !estimation_ || estimation_->settled();
+  return monitor_.mission_over(xn.p, t + dt_, estimation_settled) ? ExitStatus::kSuccess : ExitStatus::kFlying;
 }
 
 template <class S>

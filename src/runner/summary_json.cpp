@@ -47,6 +47,8 @@ std::string Summary::to_json() const {
   j["max_thrust_N"] = number(max_thrust_N);
   j["saturated_fraction"] = number(saturated_fraction);
   j["sim_time_s"] = number(sim_time_s);
+  j["duration_s"] = number(duration_s);
+  j["mission_done_s"] = optional(mission_done_s);
   j["wall_time_s"] = number(wall_time_s);
   j["real_time_factor"] = number(real_time_factor);
   j["steps"] = steps;

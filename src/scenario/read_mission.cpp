@@ -156,6 +156,8 @@ void read_mission(const Section& m, Scenario& sc) {
   mi.kind = read_kind(m);
   mi.goal_tolerance_m = m.number_or("goal_tolerance_m", mi.goal_tolerance_m, 1e-4, 100);
   mi.yaw_rad = m.number_or("yaw_deg", 0.0, -360, 360) * kDeg;
+  mi.stop_when_done = m.boolean_or("stop_when_done", mi.stop_when_done);
+  mi.settle_s = m.number_or("settle_s", mi.settle_s, 0, 1e6);
   if (mi.kind == MissionKind::kWaypoints) {
     mi.waypoints = read_waypoints(m, mi.yaw_rad);
     mi.goals = {mi.waypoints.back().position_m};

@@ -24,8 +24,13 @@ TEST(Flights, FreeFlightReachesTheGoalWithinOneCentimetre) {
   EXPECT_LT(r.summary.final_position_error_m, 0.01);
   EXPECT_EQ(r.summary.collisions, 0);
   EXPECT_FALSE(r.summary.min_clearance_m.has_value());  // no obstacles: null
-  EXPECT_EQ(r.summary.steps, 25000);
-  EXPECT_EQ(r.log.rows(), 2500u);  // 100 Hz over 25 s
+  // The last waypoint is at 15 s (reached at 14.4 s) and held for mission.settle_s = 5 s: the
+  // flight ends at 20 s of its 25.
+  EXPECT_EQ(r.summary.steps, 20000);
+  EXPECT_EQ(r.log.rows(), 2000u);  // 100 Hz over 20 s
+  ASSERT_TRUE(r.summary.mission_done_s.has_value());
+  EXPECT_NEAR(*r.summary.mission_done_s, 20.0, 1e-9);
+  EXPECT_DOUBLE_EQ(r.summary.duration_s, 25.0);
 }
 
 TEST(Flights, TableThreeGainsWithAPerfectModelTrackWithinOneMillimetre) {

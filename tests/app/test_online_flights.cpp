@@ -37,6 +37,12 @@ TEST(OnlineFlights, CityMissionReachesAllFourGoalsInOrder) {
   EXPECT_GE(*s.min_clearance_m, 0.3);
   ASSERT_TRUE(s.local_minima_escaped.has_value());
   EXPECT_GE(*s.local_minima_escaped, 1);  // the gas station's local minimum, escaped
+  // Over once the last goal is held for 5 s, well before the 150 s the file allows.
+  ASSERT_TRUE(s.mission_done_s.has_value());
+  ASSERT_TRUE(s.time_to_goal_s.has_value());
+  EXPECT_NEAR(*s.mission_done_s, *s.time_to_goal_s + 5.0, 0.5);
+  EXPECT_NEAR(s.sim_time_s, *s.mission_done_s, 1e-9);
+  EXPECT_DOUBLE_EQ(s.duration_s, 150.0);
   // The shaped reference: no v_d steps at the start, the goal switches or the escape's vortex.
   ASSERT_TRUE(s.max_desired_acceleration_mps2.has_value());
   EXPECT_LE(*s.max_desired_acceleration_mps2, 6.0);

@@ -18,7 +18,7 @@ TEST(SummaryJson, WritesEveryKeyInTheDocumentedOrder) {
   const char* const keys[] = {
       "scenario", "status", "status_detail", "goals_reached", "goals_total", "collisions", "min_clearance_m",
       "final_position_error_m", "rms_position_error_m", "max_position_error_m", "steady_state_position_error_m",
-      "max_attitude_error_rad", "max_thrust_N", "saturated_fraction", "sim_time_s", "wall_time_s",
+      "max_attitude_error_rad", "max_thrust_N", "saturated_fraction", "sim_time_s", "duration_s", "mission_done_s", "wall_time_s",
       "real_time_factor", "steps", "estimated_mass_kg", "true_mass_kg", "max_repulsive_force", "path_length_m",
       "time_to_goal_s", "max_desired_acceleration_mps2", "max_desired_jerk_mps3", "thrust_saturated_fraction",
       "torque_saturated_fraction", "ground_touches", "actuators", "onboard_precision", "retimed_duration_factor",

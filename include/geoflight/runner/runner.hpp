@@ -29,7 +29,9 @@ struct Summary {
   double max_attitude_error_rad = 0.0;    ///< angle of R_d^T R
   double max_thrust_N = 0.0;              ///< commanded u_T
   double saturated_fraction = 0.0;        ///< control cycles with an allocation limit hit
-  double sim_time_s = 0.0;
+  double sim_time_s = 0.0;                ///< flown: the mission's end, else the duration
+  double duration_s = 0.0;                ///< asked (simulator.duration_s or RunOptions)
+  std::optional<double> mission_done_s;   ///< when the mission was over (mission.stop_when_done)
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;
   long long steps = 0;

@@ -70,6 +70,12 @@ struct Mission {
   std::vector<TimedWaypoint> waypoints;  ///< kWaypoints
   std::vector<Eigen::Vector3d> goals;    ///< APF missions, in order
   double goal_tolerance_m = 0.05;        ///< a goal is reached within this distance
+  /// The flight ends once its mission is over (stop_when_done): every goal reached, the
+  /// scripted part of the scenario past (the waypoint schedule, disturbance and fault
+  /// times), and the vehicle held within goal_tolerance_m of the last goal for settle_s.
+  /// Else, or if that never happens, it flies simulator.duration_s.
+  bool stop_when_done = true;
+  double settle_s = 5.0;
   double yaw_rad = 0.0;                  ///< desired heading of APF missions
   planning::OfflinePlannerParams offline;  ///< kApfOffline
   planning::DynamicApfParams dynamic;      ///< kApfDynamic, kApfOnline

@@ -4,6 +4,7 @@
 // as a velocity-dependent drag. Fixed capacity: no allocation in the loop.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -100,6 +101,15 @@ class DisturbancesT {
   }
 #endif
   int size() const noexcept { return n_; }
+  /// The last time a term starts or (finitely) ends, s; 0 without terms.
+  double last_change_s() const noexcept {
+    double t = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      t = std::max(t, static_cast<double>(terms_[i].start_s));
+      if (std::isfinite(terms_[i].end_s)) t = std::max(t, static_cast<double>(terms_[i].end_s));
+    }
+    return t;
+  }
 
   /// The same terms in the scalar T (a double scenario's disturbances for a float plant).
   /// Rounding double terms to float here gives what add() would have stored, less its checks.
