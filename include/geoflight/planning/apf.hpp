@@ -3,11 +3,18 @@
 // switch of eq. (18), the per-obstacle repulsive force of eqs. (19)-(21) and the total force
 // of eq. (22). Pure functions, header-only, allocation-free; geometry lives elsewhere: an
 // obstacle is seen only through its distance eta_i and its nearest point q_obs.
+//
+// Scalar: every law is a template on the scalar S of its arithmetic, deduced from its vector
+// (or eta) arguments, so that a single-precision flight build evaluates the forces in float.
+// The parameter structs stay double (checked once); a float caller rounds them once into the
+// *LawT<S> copies below and passes those, so that no double is read per call. The double
+// overloads taking the parameter structs are the laws in S = double, operation for operation.
 
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -54,46 +61,98 @@ struct RepulsiveParams {
 /// (a velocity command) stays finite when the vehicle touches or enters an obstacle.
 inline constexpr double kDefaultEtaMin_m = 0.05;
 
-/// What the planner needs to know about one obstacle in range (filled by a geometry source).
-struct ObstacleInfluence {
-  double eta_m = 0.0;             ///< eta_i: clearance from the vehicle to the obstacle, m
-  Eigen::Vector3d nearest_m{0.0, 0.0, 0.0};  ///< q_obs: nearest point on the obstacle, world frame
-  bool inside = false;            ///< the vehicle's centre is inside the obstacle
-  RepulsiveParams params{};
+/// AttractiveParams rounded once to S, for the laws in S. Only copies: a derived constant
+/// (such as k_a d) would round differently from the double law's product.
+template <class S>
+struct AttractiveLawT {
+  S k_a;
+  S switch_distance_m;
+
+  AttractiveLawT() noexcept : AttractiveLawT(AttractiveParams{}) {}
+  /// `p` should pass p.check().
+  explicit AttractiveLawT(const AttractiveParams& p) noexcept
+      : k_a(static_cast<S>(p.k_a)), switch_distance_m(static_cast<S>(p.switch_distance_m)) {}
 };
+
+/// RepulsiveParams rounded once to S.
+template <class S>
+struct RepulsiveLawT {
+  S k_r;
+  S eta0_m;
+  int gamma;
+
+  RepulsiveLawT() noexcept : RepulsiveLawT(RepulsiveParams{}) {}
+  /// `p` should pass p.check().
+  explicit RepulsiveLawT(const RepulsiveParams& p) noexcept
+      : k_r(static_cast<S>(p.k_r)), eta0_m(static_cast<S>(p.eta0_m)), gamma(p.gamma) {}
+};
+
+/// What the planner needs to know about one obstacle in range (filled by a geometry source).
+template <class S>
+struct ObstacleInfluenceT {
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+  /// In double the checked RepulsiveParams themselves (sources fill and edit its fields);
+  /// in another scalar their copy rounded once, so that a float source carries no double.
+  using Params = std::conditional_t<std::is_same_v<S, double>, RepulsiveParams, RepulsiveLawT<S>>;
+  S eta_m = S(0);                        ///< eta_i: clearance from the vehicle to the obstacle, m
+  Vector3 nearest_m = Vector3::Zero();   ///< q_obs: nearest point on the obstacle, world frame
+  bool inside = false;                   ///< the vehicle's centre is inside the obstacle
+  Params params{};
+};
+using ObstacleInfluence = ObstacleInfluenceT<double>;
+using ObstacleInfluenceF = ObstacleInfluenceT<float>;
 
 // ---- attractive (eqs. 14-18) -------------------------------------------------------------
 
 /// U_a = 1/2 k_a |e|^2, eq. (14), with e = q_g - q.
+template <class S>
+S attractive_potential_quadratic(const Eigen::Matrix<S, 3, 1>& q, const Eigen::Matrix<S, 3, 1>& q_goal,
+                                 S k_a) noexcept {
+  return S(0.5) * k_a * (q_goal - q).squaredNorm();
+}
 inline double attractive_potential_quadratic(const Eigen::Vector3d& q, const Eigen::Vector3d& q_goal,
                                              double k_a) noexcept {
-  return 0.5 * k_a * (q_goal - q).squaredNorm();
+  return attractive_potential_quadratic<double>(q, q_goal, k_a);
 }
 
 /// U_b = k_a |e|, eq. (16).
+template <class S>
+S attractive_potential_conic(const Eigen::Matrix<S, 3, 1>& q, const Eigen::Matrix<S, 3, 1>& q_goal, S k_a) noexcept {
+  return k_a * (q_goal - q).norm();
+}
 inline double attractive_potential_conic(const Eigen::Vector3d& q, const Eigen::Vector3d& q_goal,
                                          double k_a) noexcept {
-  return k_a * (q_goal - q).norm();
+  return attractive_potential_conic<double>(q, q_goal, k_a);
 }
 
 /// The potential whose negative gradient is eq. (18): eq. (14) inside the switch distance d,
 /// d * eq. (16) minus a constant outside, chosen so that U is continuous (and C^1) at |e| = d.
 /// With the paper's d = 1 it is k_a (|e| - 1/2) outside.
+template <class S>
+S attractive_potential(const Eigen::Matrix<S, 3, 1>& q, const Eigen::Matrix<S, 3, 1>& q_goal,
+                       const AttractiveLawT<S>& p) noexcept {
+  const S n = (q_goal - q).norm();
+  const S d = p.switch_distance_m;
+  return n < d ? S(0.5) * p.k_a * n * n : p.k_a * d * (n - S(0.5) * d);
+}
 inline double attractive_potential(const Eigen::Vector3d& q, const Eigen::Vector3d& q_goal,
                                    const AttractiveParams& p) noexcept {
-  const double n = (q_goal - q).norm();
-  const double d = p.switch_distance_m;
-  return n < d ? 0.5 * p.k_a * n * n : p.k_a * d * (n - 0.5 * d);
+  return attractive_potential<double>(q, q_goal, AttractiveLawT<double>(p));
 }
 
 /// Eq. (18): f_a = k_a e for |e| < d (eq. 15), f_b = k_a d e/|e| for |e| >= d (eq. 17). The
 /// factor d makes the switch continuous for any d; for the paper's d = 1 it is exactly eq. (17).
-inline Eigen::Vector3d attractive_force(const Eigen::Vector3d& q, const Eigen::Vector3d& q_goal,
-                                        const AttractiveParams& p) noexcept {
-  const Eigen::Vector3d e = q_goal - q;
-  const double n = e.norm();
+template <class S>
+Eigen::Matrix<S, 3, 1> attractive_force(const Eigen::Matrix<S, 3, 1>& q, const Eigen::Matrix<S, 3, 1>& q_goal,
+                                        const AttractiveLawT<S>& p) noexcept {
+  const Eigen::Matrix<S, 3, 1> e = q_goal - q;
+  const S n = e.norm();
   if (n < p.switch_distance_m) return p.k_a * e;
   return (p.k_a * p.switch_distance_m / n) * e;
+}
+inline Eigen::Vector3d attractive_force(const Eigen::Vector3d& q, const Eigen::Vector3d& q_goal,
+                                        const AttractiveParams& p) noexcept {
+  return attractive_force<double>(q, q_goal, AttractiveLawT<double>(p));
 }
 
 // ---- repulsive (eqs. 19-21) --------------------------------------------------------------
@@ -102,35 +161,56 @@ inline Eigen::Vector3d attractive_force(const Eigen::Vector3d& q, const Eigen::V
 /// Spelled out rather than a loop over k: the online repulsion calls this once per voxel in
 /// range, and the loop's branch cost about 5 % of an online query (the products, and so the
 /// rounding, are the loop's).
-inline double apf_ipow(double x, int k) noexcept {
+template <class S>
+S apf_ipow(S x, int k) noexcept {
   switch (k) {
-    case 0: return 1.0;
+    case 0: return S(1);
     case 1: return x;
     case 2: return x * x;
     case 3: return x * x * x;
     default: {
-      double r = 1.0;
+      S r = S(1);
       for (int i = 0; i < k; ++i) r *= x;
       return r;
     }
   }
 }
 
+namespace detail {
+// One body for RepulsiveParams (S = double) and RepulsiveLawT<S>: both name k_r, eta0_m, gamma.
+template <class S, class P>
+S repulsive_potential(S eta_m, const P& p) noexcept {
+  if (eta_m > p.eta0_m) return S(0);
+  if (eta_m <= S(0)) return std::numeric_limits<S>::infinity();
+  return p.k_r / static_cast<S>(p.gamma) * apf_ipow<S>(S(1) / eta_m - S(1) / p.eta0_m, p.gamma);
+}
+template <class S, class P>
+S repulsive_magnitude(S eta_m, const P& p, S eta_min_m) noexcept {
+  if (eta_m > p.eta0_m) return S(0);
+  const S eta = eta_m < eta_min_m ? eta_min_m : eta_m;
+  const S s = S(1) / eta - S(1) / p.eta0_m;
+  return s > S(0) ? p.k_r / (eta * eta) * apf_ipow<S>(s, p.gamma - 1) : S(0);
+}
+}  // namespace detail
+
 /// U_r_i, eq. (19); zero beyond eta_0_i. Not clamped: this is the paper's potential.
+template <class S>
+S repulsive_potential(S eta_m, const RepulsiveLawT<S>& p) noexcept {
+  return detail::repulsive_potential<S>(eta_m, p);
+}
 inline double repulsive_potential(double eta_m, const RepulsiveParams& p) noexcept {
-  if (eta_m > p.eta0_m) return 0.0;
-  if (eta_m <= 0.0) return std::numeric_limits<double>::infinity();
-  return p.k_r / p.gamma * apf_ipow(1.0 / eta_m - 1.0 / p.eta0_m, p.gamma);
+  return detail::repulsive_potential<double>(eta_m, p);
 }
 
 /// |f_r_i| = -dU_r_i/deta = k_r / eta^2 (1/eta - 1/eta_0)^(gamma-1), eq. (20), with eta
 /// clamped from below at eta_min_m (see kDefaultEtaMin_m); zero beyond eta_0_i.
+template <class S>
+S repulsive_magnitude(S eta_m, const RepulsiveLawT<S>& p, S eta_min_m = static_cast<S>(kDefaultEtaMin_m)) noexcept {
+  return detail::repulsive_magnitude<S>(eta_m, p, eta_min_m);
+}
 inline double repulsive_magnitude(double eta_m, const RepulsiveParams& p,
                                   double eta_min_m = kDefaultEtaMin_m) noexcept {
-  if (eta_m > p.eta0_m) return 0.0;
-  const double eta = eta_m < eta_min_m ? eta_min_m : eta_m;
-  const double s = 1.0 / eta - 1.0 / p.eta0_m;
-  return s > 0.0 ? p.k_r / (eta * eta) * apf_ipow(s, p.gamma - 1) : 0.0;
+  return detail::repulsive_magnitude<double>(eta_m, p, eta_min_m);
 }
 
 /// f_r_i = -grad U_r_i, eq. (20), for a vehicle at q with clearance eta_m to the obstacle
@@ -141,16 +221,22 @@ inline double repulsive_magnitude(double eta_m, const RepulsiveParams& p,
 /// the obstacle, so grad eta = (q - q_obs)/|q - q_obs| and f = -grad U pushes away. (For a
 /// point vehicle |q - q_obs| = eta and this is (q - q_obs)/eta.) When the centre is inside
 /// the obstacle the nearest surface point lies on the way out, so the direction flips.
-inline Eigen::Vector3d repulsive_force(const Eigen::Vector3d& q, const ObstacleInfluence& o,
-                                       double eta_min_m = kDefaultEtaMin_m) noexcept {
-  const double mag = repulsive_magnitude(o.eta_m, o.params, eta_min_m);
-  if (mag == 0.0) return Eigen::Vector3d::Zero();
-  const Eigen::Vector3d d = o.inside ? Eigen::Vector3d(o.nearest_m - q) : Eigen::Vector3d(q - o.nearest_m);
-  const double n = d.norm();
+template <class S>
+Eigen::Matrix<S, 3, 1> repulsive_force(const Eigen::Matrix<S, 3, 1>& q, const ObstacleInfluenceT<S>& o,
+                                       S eta_min_m = static_cast<S>(kDefaultEtaMin_m)) noexcept {
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+  const S mag = detail::repulsive_magnitude<S>(o.eta_m, o.params, eta_min_m);
+  if (mag == S(0)) return Vector3::Zero();
+  const Vector3 d = o.inside ? Vector3(o.nearest_m - q) : Vector3(q - o.nearest_m);
+  const S n = d.norm();
   // On the surface itself the direction is undefined; no safe choice exists without the
   // surface normal, so the obstacle contributes nothing rather than a wrong direction.
-  if (!(n > 1e-12)) return Eigen::Vector3d::Zero();
+  if (!(n > S(1e-12))) return Vector3::Zero();
   return (mag / n) * d;
+}
+inline Eigen::Vector3d repulsive_force(const Eigen::Vector3d& q, const ObstacleInfluence& o,
+                                       double eta_min_m = kDefaultEtaMin_m) noexcept {
+  return repulsive_force<double>(q, o, eta_min_m);
 }
 
 // ---- total force (eq. 22) ----------------------------------------------------------------
@@ -175,16 +261,34 @@ struct ApfParams {
 #endif
 };
 
+/// ApfParams rounded once to S, for total_force in S.
+template <class S>
+struct ApfLawT {
+  AttractiveLawT<S> attractive;
+  RepulsiveLawT<S> repulsive;  ///< default repulsion, for sources that fill ObstacleInfluenceT
+  S eta_min_m;
+
+  ApfLawT() noexcept : ApfLawT(ApfParams{}) {}
+  /// `p` should pass p.check().
+  explicit ApfLawT(const ApfParams& p) noexcept
+      : attractive(p.attractive), repulsive(p.repulsive), eta_min_m(static_cast<S>(p.eta_min_m)) {}
+};
+using ApfLaw = ApfLawT<double>;
+using ApfLawF = ApfLawT<float>;
+
 /// Sums eq. (20) over the obstacles a geometry source reports (the sum of eq. 22) without
 /// storing them, so any number of obstacles or surface points costs no memory.
-class RepulsionAccumulator {
+template <class S>
+class RepulsionAccumulatorT {
  public:
-  RepulsionAccumulator(const Eigen::Vector3d& q, double eta_min_m) noexcept : q_(q), eta_min_m_(eta_min_m) {}
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
 
-  void add(const ObstacleInfluence& o) noexcept {
-    const Eigen::Vector3d f = repulsive_force(q_, o, eta_min_m_);
+  RepulsionAccumulatorT(const Vector3& q, S eta_min_m) noexcept : q_(q), eta_min_m_(eta_min_m) {}
+
+  void add(const ObstacleInfluenceT<S>& o) noexcept {
+    const Vector3 f = repulsive_force<S>(q_, o, eta_min_m_);
     force_ += f;
-    const double n = f.norm();
+    const S n = f.norm();
     if (n > max_single_) max_single_ = n;
     if (o.eta_m < min_eta_m_) min_eta_m_ = o.eta_m;
     if (o.inside) inside_ = true;
@@ -194,62 +298,73 @@ class RepulsionAccumulator {
   /// A force that is no obstacle's eq. (20): the escape's vortex, or a repulsion a source has
   /// computed itself (the occupancy map's). Added to force() as given; count(), min_eta_m()
   /// and inside() stay the obstacles'.
-  void add_force(const Eigen::Vector3d& f) noexcept {
+  void add_force(const Vector3& f) noexcept {
     if (!f.allFinite()) return;
     force_ += f;
-    const double n = f.norm();
+    const S n = f.norm();
     if (n > max_single_) max_single_ = n;
   }
 
   /// An obstacle's clearance without its force, for a source that adds the force itself
   /// (add_force): min_eta_m(), inside() and count() as add() records them.
-  void report_clearance(double eta_m, bool inside) noexcept {
+  void report_clearance(S eta_m, bool inside) noexcept {
     if (eta_m < min_eta_m_) min_eta_m_ = eta_m;
     if (inside) inside_ = true;
     ++count_;
   }
 
-  const Eigen::Vector3d& query_point() const noexcept { return q_; }
-  const Eigen::Vector3d& force() const noexcept { return force_; }
-  double max_single_force() const noexcept { return max_single_; }  ///< largest |f_r_i|
-  double min_eta_m() const noexcept { return min_eta_m_; }           ///< +inf if none in range
+  const Vector3& query_point() const noexcept { return q_; }
+  const Vector3& force() const noexcept { return force_; }
+  S max_single_force() const noexcept { return max_single_; }  ///< largest |f_r_i|
+  S min_eta_m() const noexcept { return min_eta_m_; }           ///< +inf if none in range
   bool inside() const noexcept { return inside_; }
   int count() const noexcept { return count_; }
 
  private:
-  Eigen::Vector3d q_;
-  double eta_min_m_;
-  Eigen::Vector3d force_ = Eigen::Vector3d::Zero();
-  double max_single_ = 0.0;
-  double min_eta_m_ = std::numeric_limits<double>::infinity();
+  Vector3 q_;
+  S eta_min_m_;
+  Vector3 force_ = Vector3::Zero();
+  S max_single_ = S(0);
+  S min_eta_m_ = std::numeric_limits<S>::infinity();
   bool inside_ = false;
   int count_ = 0;
 };
+using RepulsionAccumulator = RepulsionAccumulatorT<double>;
+using RepulsionAccumulatorF = RepulsionAccumulatorT<float>;
 
-struct ApfForce {
-  Eigen::Vector3d attractive = Eigen::Vector3d::Zero();
-  Eigen::Vector3d repulsive = Eigen::Vector3d::Zero();  ///< sum over i of f_r_i
-  Eigen::Vector3d total = Eigen::Vector3d::Zero();      ///< F_total, eq. (22)
-  double min_eta_m = std::numeric_limits<double>::infinity();
+template <class S>
+struct ApfForceT {
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+  Vector3 attractive = Vector3::Zero();
+  Vector3 repulsive = Vector3::Zero();  ///< sum over i of f_r_i
+  Vector3 total = Vector3::Zero();      ///< F_total, eq. (22)
+  S min_eta_m = std::numeric_limits<S>::infinity();
   bool inside = false;
   int obstacles_in_range = 0;
 };
+using ApfForce = ApfForceT<double>;
+using ApfForceF = ApfForceT<float>;
 
 /// F_total = f_a + sum_i f_r_i, eq. (22). `source(q, acc)` must call acc.add(...) once per
 /// obstacle (or surface point) within its range of influence and must not throw.
-template <class Source>
-ApfForce total_force(const Eigen::Vector3d& q, const Eigen::Vector3d& q_goal, const ApfParams& p,
-                     Source&& source) noexcept {
-  RepulsionAccumulator acc(q, p.eta_min_m);
+template <class S, class Source>
+ApfForceT<S> total_force(const Eigen::Matrix<S, 3, 1>& q, const Eigen::Matrix<S, 3, 1>& q_goal,
+                         const ApfLawT<S>& p, Source&& source) noexcept {
+  RepulsionAccumulatorT<S> acc(q, p.eta_min_m);
   source(q, acc);
-  ApfForce out;
-  out.attractive = attractive_force(q, q_goal, p.attractive);
+  ApfForceT<S> out;
+  out.attractive = attractive_force<S>(q, q_goal, p.attractive);
   out.repulsive = acc.force();
   out.total = out.attractive + out.repulsive;
   out.min_eta_m = acc.min_eta_m();
   out.inside = acc.inside();
   out.obstacles_in_range = acc.count();
   return out;
+}
+template <class Source>
+ApfForce total_force(const Eigen::Vector3d& q, const Eigen::Vector3d& q_goal, const ApfParams& p,
+                     Source&& source) noexcept {
+  return total_force<double>(q, q_goal, ApfLaw(p), std::forward<Source>(source));
 }
 
 // ---- second repulsion mode: the paper's discretised surface points ----------------------
