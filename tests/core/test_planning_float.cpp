@@ -36,8 +36,8 @@ constexpr double kU = 0x1p-24;
 
 double gamma_k(double k) { return k * kU / (1.0 - k * kU); }
 
-// Widening through a volatile float: GCC 12 at -O3 (SLP vectorisation) may fold a narrowing
-// to float followed by a widening back into the identity, so that the double law would read
+// Widening through a volatile float: GCC 12.2's SLP vectoriser (-O2 and -O3) was seen to fold
+// a narrowing to float followed by a widening back into the identity, so that the double law read
 // the inputs' unrounded double values instead of the float numbers the float law reads.
 double widen(float x) {
   volatile float stored = x;

@@ -37,12 +37,13 @@ using state::FlatReference;
 /// Time in S: each segment is a polynomial in segment-local time s = t - t_i, never in t, so
 /// only t itself carries the magnitude of the mission clock. Its coefficients in S are those
 /// of the same polynomial about the knot time rounded to S (re-expanded in double before they
-/// are rounded), so that for any t representable in S, s is formed from two S numbers and the
-/// reference is the double spline at exactly t up to the rounding of the coefficients. What
+/// are rounded), so that for a t representable in S the reference is the double spline at that
+/// very t, up to the rounding of the coefficients and of s (one subtraction, exact for
+/// t <= 2 t_i): the knot's own rounding (up to 7.6 us at 150 s) shifts nothing. What
 /// float cannot avoid is the rounding of the clock: at t = 150 s a float resolves 2^-16 s
 /// (15 us), so a t rounded to float reads the spline up to 7.6 us early or late, the same
 /// shift in p, v, a, j and s (at 5 m/s, 38 um of position); it doubles with each doubling of
-/// t (61 us at 1000 s). A clock kept from the trajectory's start keeps t small.
+/// t (up to 31 us at 1000 s): knot times counted from the mission's start keep it small.
 template <class S>
 class MinJerkTrajectoryT {
  public:
