@@ -44,8 +44,12 @@ constexpr double kMassBound_kg = 1e-3;
 
 std::string data(const std::string& name) { return std::string(GEOFLIGHT_DATA_DIR) + "/" + name; }
 
+// The whole duration, so that both flights are compared sample by sample to the same end:
+// where the mission's end waits for the mass estimate, the float window's 1001st sample (see
+// above) can end the float flight a few steps after the double one.
 sim::RunResult fly(const std::string& file, const char* precision) {
-  return sim::run(scenario::load_scenario(data(file), {std::string("controller.precision=") + precision}));
+  return sim::run(scenario::load_scenario(
+      data(file), {std::string("controller.precision=") + precision, "mission.stop_when_done=false"}));
 }
 
 class FloatOnboardFlight : public ::testing::TestWithParam<const char*> {};
