@@ -17,11 +17,12 @@
 // - Final error: its goal is held to float's resolution of the position, half an ulp of the
 //   largest coordinate (below 16 m here: at most 4.8e-7 m), plus the double flight's own error; we
 //   allow 1e-4 m as for the path.
-// - Estimated mass: the float window of MassEstimatorF holds 1001 samples at 1 kHz (0.001f
-//   summed 1000 times falls short of 1), so its settled windows average a slightly different
-//   stretch of eq. (27) than the double ones; each settled window spans at most the settling
-//   tolerance, 1 g, which is therefore the scale of the difference: we allow 1 g
-//   (tests/core/test_estimation_float.cpp derives the same bound on a recorded flight).
+// - Estimated mass: the float and double settling windows close on the same samples, so the
+//   estimates differ by the force estimates' difference over g plus the rounding of a
+//   window's sum. tests/core/test_estimation_float.cpp bounds the first by 1.1e-3 N on a
+//   recorded flight (1.2e-4 kg; the paths here differ by micrometres, which adds nothing
+//   comparable); the second is 1000 additions each off by at most 2^-24 of 1.7 kg s,
+//   1e-4 kg. We allow 2.5e-4 kg.
 // - Outcome: the same status, the same goals reached, and for obstacle missions the same
 //   clearance within the path bound.
 #include <gtest/gtest.h>
@@ -40,13 +41,12 @@ using namespace geoflight;
 namespace {
 
 constexpr double kPathBound_m = 1e-4;
-constexpr double kMassBound_kg = 1e-3;
+constexpr double kMassBound_kg = 2.5e-4;
 
 std::string data(const std::string& name) { return std::string(GEOFLIGHT_DATA_DIR) + "/" + name; }
 
-// The whole duration, so that both flights are compared sample by sample to the same end:
-// where the mission's end waits for the mass estimate, the float window's 1001st sample (see
-// above) can end the float flight a few steps after the double one.
+// The whole duration (not only up to the mission's end), so that the comparison covers the
+// hover after the mission as well.
 sim::RunResult fly(const std::string& file, const char* precision) {
   return sim::run(scenario::load_scenario(
       data(file), {std::string("controller.precision=") + precision, "mission.stop_when_done=false"}));

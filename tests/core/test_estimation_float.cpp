@@ -270,15 +270,15 @@ TEST(EstimationFloat, TracksTheDoubleEstimatorWithinFloatRounding) {
     EXPECT_LT(c.max_force_diff_N, force_bound) << "order " << k.order;
     EXPECT_LT(c.max_torque_diff_Nm, torque_bound) << "order " << k.order;
     EXPECT_GT(c.max_force_diff_N, 0.0) << "the float run should not be bit-identical to the double one";
-    // Mass: the arithmetic contributes |f_z diff| / g (< 1.2e-4 kg by the force bound) and
-    // the window sums' rounding (1e-5 kg for 1000 samples of 1.8 kg). What dominates is
-    // that 0.001f summed 1000 times is 0.99999 < 1: a float window holds 1001 samples at
-    // 1 kHz, so its windows drift 1 ms per second against the double ones and average a
-    // slightly different stretch of the raw eq. (27) signal. Each settled window spans at
-    // most tolerance_kg (1 g) and the compared windows overlap, so 1 g is the scale; the
-    // measured difference is ~0.2 g.
+    // Mass: both windows close on the same sample (the window ends within half a step of
+    // window_s, however the float sum of dt rounds), so the float mean differs from the
+    // double one by the force difference, |f_z diff| / g, plus the rounding of the window's
+    // sum: 1000 additions, each off by at most u = 2^-24 of a partial sum of at most
+    // (m + payload) x 1 s.
+    const double u = std::ldexp(1.0, -24);
+    const double mass_bound = force_bound / vehicle.gravity_mps2 + 1000.0 * u * (vehicle.mass_kg + kPayloadKg);
     ASSERT_TRUE(c.both_have_mass) << "order " << k.order;
-    EXPECT_LT(c.max_mass_diff_kg, 1e-3) << "order " << k.order;
+    EXPECT_LT(c.max_mass_diff_kg, mass_bound) << "order " << k.order;
     EXPECT_NEAR(c.mass_double_kg, vehicle.mass_kg + kPayloadKg, 5e-3);
   }
 }

@@ -14,9 +14,10 @@
 //
 // Scalar: MassEstimatorT<S> updates in S (double or float); the parameters stay double and
 // are converted to S once, at construction. MassEstimator is the double instantiation,
-// MassEstimatorF the float one. The window closes when the summed dt reaches window_s, in
-// S: 0.001f summed 1000 times is 0.99999, so a float window of 1 s at 1 kHz holds 1001
-// samples (double: 1000).
+// MassEstimatorF the float one. The window closes on the sample whose summed dt comes
+// within half a step of window_s: the sum rounds either way (0.001f summed 1000 times is
+// 0.99999, in double it is just above 1), and a test against window_s itself would give a
+// float window of 1 s at 1 kHz 1001 samples against double's 1000.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -90,7 +91,7 @@ class MassEstimatorT {
     window_max_ = std::max(window_max_, raw_kg_);
     window_sum_ += raw_kg_ * dt_s;
     window_time_ += dt_s;
-    if (window_time_ >= window_s_) {
+    if (window_time_ >= window_s_ - S(0.5) * dt_s) {
       converged_ = window_max_ - window_min_ <= tolerance_kg_;
       if (converged_) {
         estimate_kg_ = window_sum_ / window_time_;
