@@ -33,6 +33,7 @@
 #include <string>
 
 #include "log_table.hpp"
+#include "shipped_scenarios.hpp"
 #include "geoflight/runner/runner.hpp"
 #include "geoflight/scenario/scenario.hpp"
 
@@ -103,14 +104,7 @@ TEST_P(FloatOnboardFlight, StaysWithinFloatRoundingOfTheDoubleFlight) {
 
 // The obstacle-free scenarios and the offline APF missions (apf_offline and apf_dynamic).
 INSTANTIATE_TEST_SUITE_P(ShippedScenarios, FloatOnboardFlight,
-                         ::testing::Values("free_flight.yaml", "disturbance_rejection.yaml", "mass_estimation.yaml",
-                                           "gazebo_offline.yaml", "simulink_offline.yaml", "dynamic_apf.yaml"),
-                         [](const ::testing::TestParamInfo<const char*>& info) {
-                           std::string name = info.param;
-                           name = name.substr(0, name.find('.'));
-                           name.erase(std::remove(name.begin(), name.end(), '_'), name.end());
-                           return name;
-                         });
+                         test::mapless_shipped_scenarios(), test::scenario_test_name);
 
 TEST(FloatOnboardFlight, PrecisionKeyIsChecked) {
   try {

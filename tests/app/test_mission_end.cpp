@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "log_table.hpp"
+#include "shipped_scenarios.hpp"
 #include "geoflight/runner/runner.hpp"
 #include "geoflight/scenario/scenario.hpp"
 
@@ -62,14 +63,7 @@ TEST_P(MissionEnd, StopsEarlyWithTheSameLogAndOutcome) {
 
 // The shipped scenarios that reach their goals (the online ones: test_online_flights.cpp).
 INSTANTIATE_TEST_SUITE_P(ShippedScenarios, MissionEnd,
-                         ::testing::Values("free_flight.yaml", "disturbance_rejection.yaml", "mass_estimation.yaml",
-                                           "gazebo_offline.yaml", "simulink_offline.yaml", "dynamic_apf.yaml"),
-                         [](const ::testing::TestParamInfo<const char*>& info) {
-                           std::string name = info.param;
-                           name = name.substr(0, name.find('.'));
-                           name.erase(std::remove(name.begin(), name.end(), '_'), name.end());
-                           return name;
-                         });
+                         test::mapless_shipped_scenarios(), test::scenario_test_name);
 
 // disturbance_rejection holds its goal from t = 0, but a second wrench starts at 10 s: the
 // mission is not over before it, nor before the vehicle is back within 1 mm for 5 s.

@@ -6,8 +6,18 @@
 #include <vector>
 
 #include "geoflight/control/geometric_controller.hpp"
+#include "geoflight/model/quadrotor.hpp"
 
 namespace geoflight::test {
+
+/// The ArDrone with products of inertia: a body whose free rotation is not about one axis.
+inline model::QuadrotorParams asymmetric_body() {
+  model::QuadrotorParams p = model::ardrone();
+  p.inertia_kgm2 << 0.0347563, 0.002, -0.001,  //
+      0.002, 0.0458929, 0.003,                   //
+      -0.001, 0.003, 0.0977;
+  return p;
+}
 
 /// Table III of the paper.
 inline control::GeometricGains table3() {

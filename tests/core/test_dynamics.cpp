@@ -3,19 +3,14 @@
 #include <cmath>
 #include <random>
 
+#include "fixtures.hpp"
 #include "geoflight/math/so3.hpp"
 #include "geoflight/sim/quadrotor_sim.hpp"
 
 using namespace geoflight;
 
 namespace {
-model::QuadrotorParams asymmetric_body() {
-  model::QuadrotorParams p = model::ardrone();
-  p.inertia_kgm2 << 0.0347563, 0.002, -0.001,  //
-      0.002, 0.0458929, 0.003,                   //
-      -0.001, 0.003, 0.0977;
-  return p;
-}
+using test::asymmetric_body;
 
 sim::QuadrotorSim free_body(double dt, const model::QuadrotorParams& p = asymmetric_body()) {
   sim::SimParams sp;

@@ -18,12 +18,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include "fixtures.hpp"
 #include "geoflight/math/so3.hpp"
 #include "geoflight/sim/disturbance.hpp"
 #include "geoflight/sim/quadrotor_sim.hpp"
 
 namespace geoflight {
 namespace {
+
+using test::asymmetric_body;
 
 constexpr double u = 0x1p-24;  // unit round-off of float
 constexpr double kDt = 1e-3;
@@ -39,14 +42,6 @@ sim::SimParams free_params(bool motor_dynamics) {
 template <class S>
 sim::QuadrotorSimT<S> make_plant(const model::QuadrotorParams& v, const sim::SimParams& sp) {
   return sim::QuadrotorSimT<S>(v, sp);
-}
-
-model::QuadrotorParams asymmetric_body() {
-  model::QuadrotorParams p = model::ardrone();
-  p.inertia_kgm2 << 0.0347563, 0.002, -0.001,  //
-      0.002, 0.0458929, 0.003,                   //
-      -0.001, 0.003, 0.0977;
-  return p;
 }
 
 double hover_speed(const model::QuadrotorParams& v) {
