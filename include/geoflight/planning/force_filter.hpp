@@ -3,6 +3,10 @@
 // with the time-varying alpha the paper leaves unspecified. Starting from F_f = 0 with a
 // small alpha that grows with time ramps the commanded velocity up from rest, which removes
 // the initial peak of velocity and acceleration the authors saw (section VI-A, fig. 10 vs 13).
+//
+// Scalar: ForceFilterT<S> filters in S (float for a single-precision flight build); the
+// schedule stays double (checked once) and is rounded to S at construction (AlphaLawT<S>).
+// ForceFilter is ForceFilterT<double>, operation for operation the double filter.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -47,55 +51,86 @@ struct AlphaSchedule {
   void validate() const { throw_if_error(check()); }
 #endif
 
-  double alpha(double t_s) const noexcept {
+  /// alpha at t_s (AlphaLawT<double>, the law every scalar evaluates).
+  double alpha(double t_s) const noexcept;
+};
+
+/// AlphaSchedule rounded once to S, for the filter in S. Only copies: the law's products are
+/// formed per call in S, in the order of the double law.
+template <class S>
+struct AlphaLawT {
+  AlphaSchedule::Mode mode;
+  S alpha0;
+  S rate_per_s;
+  S alpha_min;
+  S alpha_max;
+
+  AlphaLawT() noexcept : AlphaLawT(AlphaSchedule{}) {}
+  /// `s` should pass s.check().
+  explicit AlphaLawT(const AlphaSchedule& s) noexcept
+      : mode(s.mode),
+        alpha0(static_cast<S>(s.alpha0)),
+        rate_per_s(static_cast<S>(s.rate_per_s)),
+        alpha_min(static_cast<S>(s.alpha_min)),
+        alpha_max(static_cast<S>(s.alpha_max)) {}
+
+  S alpha(S t_s) const noexcept {
     switch (mode) {
-      case Mode::off:
-        return 1.0;
-      case Mode::constant:
+      case AlphaSchedule::Mode::off:
+        return S(1);
+      case AlphaSchedule::Mode::constant:
         return alpha_max;
-      case Mode::quadratic:
+      case AlphaSchedule::Mode::quadratic:
       default: {
-        const double x = rate_per_s * t_s;
+        const S x = rate_per_s * t_s;
         return std::clamp(alpha0 * x * x, alpha_min, alpha_max);
       }
     }
   }
 };
 
-/// Eq. (30) on a 3-vector. Time is given by the caller, never read from a clock.
-class ForceFilter {
+inline double AlphaSchedule::alpha(double t_s) const noexcept { return AlphaLawT<double>(*this).alpha(t_s); }
+
+/// Eq. (30) on a 3-vector, in S. Time is given by the caller, never read from a clock.
+template <class S>
+class ForceFilterT {
  public:
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+
   static ParamError check(const AlphaSchedule& schedule) noexcept { return schedule.check(); }
   /// No-throw construction: empty, with `error` set, when check(schedule) fails.
-  static std::optional<ForceFilter> create(const AlphaSchedule& schedule, ParamError& error) noexcept {
+  static std::optional<ForceFilterT> create(const AlphaSchedule& schedule, ParamError& error) noexcept {
     error = check(schedule);
     if (error) return std::nullopt;
-    return ForceFilter(unchecked, schedule);
+    return ForceFilterT(unchecked, schedule);
   }
 #if GEOFLIGHT_HAS_EXCEPTIONS
   /// Throws std::invalid_argument when check(schedule) fails.
-  explicit ForceFilter(const AlphaSchedule& schedule = AlphaSchedule{})
-      : ForceFilter(throw_if_error(check(schedule)), schedule) {}
+  explicit ForceFilterT(const AlphaSchedule& schedule = AlphaSchedule{})
+      : ForceFilterT(throw_if_error(check(schedule)), schedule) {}
 #endif
   /// `schedule` must pass check(schedule).
-  ForceFilter(Unchecked, const AlphaSchedule& schedule) noexcept : schedule_(schedule) {}
+  ForceFilterT(Unchecked, const AlphaSchedule& schedule) noexcept : schedule_(schedule), law_(schedule) {}
 
   /// F_f(0) before the first update; zero by default so the output starts from rest.
-  void reset(const Eigen::Vector3d& initial = Eigen::Vector3d::Zero()) noexcept { filtered_ = initial; }
+  void reset(const Vector3& initial = Vector3::Zero()) noexcept { filtered_ = initial; }
 
   /// One step at time t_s: returns F_f(k).
-  const Eigen::Vector3d& update(const Eigen::Vector3d& force, double t_s) noexcept {
-    const double a = schedule_.alpha(t_s);
-    filtered_ = (1.0 - a) * filtered_ + a * force;
+  const Vector3& update(const Vector3& force, S t_s) noexcept {
+    const S a = law_.alpha(t_s);
+    filtered_ = (S(1) - a) * filtered_ + a * force;
     return filtered_;
   }
 
-  const Eigen::Vector3d& value() const noexcept { return filtered_; }
+  const Vector3& value() const noexcept { return filtered_; }
   const AlphaSchedule& schedule() const noexcept { return schedule_; }
 
  private:
   AlphaSchedule schedule_;
-  Eigen::Vector3d filtered_ = Eigen::Vector3d::Zero();
+  AlphaLawT<S> law_;
+  Vector3 filtered_ = Vector3::Zero();
 };
+using ForceFilter = ForceFilterT<double>;
+using ForceFilterF = ForceFilterT<float>;
 
 }  // namespace geoflight::planning
