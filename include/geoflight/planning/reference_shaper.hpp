@@ -23,10 +23,15 @@
 // k_p tau < 8/9) and the reference within a lag of the point, with no error on a ramp.
 //
 // Header-only, Eigen only; every per-cycle call is noexcept and allocation-free.
+//
+// Scalar: ReferenceShaperT<S> runs the chain in S (float for a single-precision flight build).
+// Its parameters stay double: tau and the gains are worked out once in double and rounded to
+// S at construction. ReferenceShaper is ReferenceShaperT<double>, operation for operation.
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "geoflight/core/param_error.hpp"
@@ -72,65 +77,78 @@ struct ReferenceShaperParams {
 };
 
 /// The shaped reference of one cycle: world NED, SI units.
-struct ShapedReference {
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v = Eigen::Vector3d::Zero();
-  Eigen::Vector3d a = Eigen::Vector3d::Zero();
-  Eigen::Vector3d j = Eigen::Vector3d::Zero();
-  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+template <class S>
+struct ShapedReferenceT {
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+  Vector3 p = Vector3::Zero();
+  Vector3 v = Vector3::Zero();
+  Vector3 a = Vector3::Zero();
+  Vector3 j = Vector3::Zero();
+  Vector3 s = Vector3::Zero();
 };
+using ShapedReference = ShapedReferenceT<double>;
+using ShapedReferenceF = ShapedReferenceT<float>;
 
-class ReferenceShaper {
+template <class S>
+class ReferenceShaperT {
  public:
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+  using State = ShapedReferenceT<S>;
+
   /// A disabled shaper (all bounds infinite) is not checked.
   static ParamError check(const ReferenceShaperParams& p) noexcept { return p.enabled() ? p.check() : ParamError{}; }
   /// No-throw construction: empty, with `error` set, when check(p) fails.
-  static std::optional<ReferenceShaper> create(const ReferenceShaperParams& p, ParamError& error) noexcept {
+  static std::optional<ReferenceShaperT> create(const ReferenceShaperParams& p, ParamError& error) noexcept {
     error = check(p);
     if (error) return std::nullopt;
-    return ReferenceShaper(unchecked, p);
+    return ReferenceShaperT(unchecked, p);
   }
 #if GEOFLIGHT_HAS_EXCEPTIONS
   /// Throws std::invalid_argument when check(p) fails.
-  explicit ReferenceShaper(const ReferenceShaperParams& p = ReferenceShaperParams{})
-      : ReferenceShaper(throw_if_error(check(p)), p) {}
+  explicit ReferenceShaperT(const ReferenceShaperParams& p = ReferenceShaperParams{})
+      : ReferenceShaperT(throw_if_error(check(p)), p) {}
 #endif
-  /// `p` must pass check(p).
-  ReferenceShaper(Unchecked, const ReferenceShaperParams& p) noexcept : p_(p) {
-    if (p_.enabled()) {
+  /// `p` must pass check(p). The gains are formed in double, then rounded to S.
+  ReferenceShaperT(Unchecked, const ReferenceShaperParams& p) noexcept
+      : p_(p),
+        enabled_(p.enabled()),
+        max_acceleration_(static_cast<S>(p.max_acceleration_mps2)),
+        max_jerk_(static_cast<S>(p.max_jerk_mps3)),
+        max_snap_(static_cast<S>(p.max_snap_mps4)) {
+    if (enabled_) {
       const double tau = std::max(p_.time_constant_s(), 1e-6);
-      k3_ = 3.0 / tau;
-      k2_ = 1.0 / tau;
-      k1_ = 1.0 / (3.0 * tau);
-      kp_ = 0.25 / tau;
-      tau_ = tau;
+      k3_ = static_cast<S>(3.0 / tau);
+      k2_ = static_cast<S>(1.0 / tau);
+      k1_ = static_cast<S>(1.0 / (3.0 * tau));
+      kp_ = static_cast<S>(0.25 / tau);
+      tau_ = static_cast<S>(tau);
     }
   }
 
   /// At rest at p0.
-  void reset(const Eigen::Vector3d& p0) noexcept {
-    x_ = ShapedReference{};
+  void reset(const Vector3& p0) noexcept {
+    x_ = State{};
     x_.p = p0;
   }
 
   /// One cycle of dt_s toward the velocity command (m/s). Non-finite commands are ignored
   /// (held at zero); a non-positive dt leaves the state unchanged.
-  const ShapedReference& step(const Eigen::Vector3d& v_cmd_in, double dt_s) noexcept {
-    if (!(dt_s > 0.0)) return x_;
-    const Eigen::Vector3d v_cmd = v_cmd_in.allFinite() ? v_cmd_in : Eigen::Vector3d::Zero();
-    if (!p_.enabled()) {  // pass-through: the command is v_d, a_d its difference
+  const State& step(const Vector3& v_cmd_in, S dt_s) noexcept {
+    if (!(dt_s > S(0))) return x_;
+    const Vector3 v_cmd = v_cmd_in.allFinite() ? v_cmd_in : Vector3::Zero();
+    if (!enabled_) {  // pass-through: the command is v_d, a_d its difference
       x_.a = (v_cmd - x_.v) / dt_s;
       x_.v = v_cmd;
       x_.p += v_cmd * dt_s;
       return x_;
     }
     // The snap of this cycle, held constant over it.
-    const Eigen::Vector3d a_c = saturate(k1_ * (v_cmd - x_.v), p_.max_acceleration_mps2);
-    const Eigen::Vector3d j_c = saturate(k2_ * (a_c - x_.a), p_.max_jerk_mps3);
+    const Vector3 a_c = saturate(k1_ * (v_cmd - x_.v), max_acceleration_);
+    const Vector3 j_c = saturate(k2_ * (a_c - x_.a), max_jerk_);
     // A proportional snap that would overshoot j_c within the cycle is cut to reach it.
-    const double k3 = std::min(k3_, 1.0 / dt_s);
-    const Eigen::Vector3d s = saturate(k3 * (j_c - x_.j), p_.max_snap_mps4);
-    const double h = dt_s, h2 = h * h / 2.0, h3 = h2 * h / 3.0, h4 = h3 * h / 4.0;
+    const S k3 = std::min(k3_, S(1) / dt_s);
+    const Vector3 s = saturate(k3 * (j_c - x_.j), max_snap_);
+    const S h = dt_s, h2 = h * h / S(2), h3 = h2 * h / S(3), h4 = h3 * h / S(4);
     x_.p += x_.v * h + x_.a * h2 + x_.j * h3 + s * h4;
     x_.v += x_.a * h + x_.j * h2 + s * h3;
     x_.a += x_.j * h + s * h2;
@@ -140,13 +158,13 @@ class ReferenceShaper {
   }
 
   /// The velocity command that follows a point moving at v_target (m, m/s); step() it.
-  Eigen::Vector3d tracking_command(const Eigen::Vector3d& p_target, const Eigen::Vector3d& v_target) const noexcept {
-    if (!p_.enabled() || !p_target.allFinite()) return v_target;
+  Vector3 tracking_command(const Vector3& p_target, const Vector3& v_target) const noexcept {
+    if (!enabled_ || !p_target.allFinite()) return v_target;
     return v_target + kp_ * (p_target - x_.p);
   }
 
   /// One cycle of dt_s following a point that moves at v_target (m, m/s).
-  const ShapedReference& track(const Eigen::Vector3d& p_target, const Eigen::Vector3d& v_target, double dt_s) noexcept {
+  const State& track(const Vector3& p_target, const Vector3& v_target, S dt_s) noexcept {
     return step(tracking_command(p_target, v_target), dt_s);
   }
 
@@ -154,41 +172,47 @@ class ReferenceShaper {
   /// within d_m once its command stops: the linear chain covers 3 tau v after a command step
   /// to zero (its mean delay), so v <= d / (4 tau) with a margin; and no faster than braking
   /// at half the acceleration bound allows, v <= sqrt(a_max d). Infinite when unshaped.
-  double stopping_speed(double d_m) const noexcept {
-    if (!p_.enabled()) return INFINITY;
-    if (!(d_m > 0.0)) return 0.0;
-    return std::min(d_m / (4.0 * tau_), std::sqrt(p_.max_acceleration_mps2 * d_m));
+  S stopping_speed(S d_m) const noexcept {
+    if (!enabled_) return std::numeric_limits<S>::infinity();
+    if (!(d_m > S(0))) return S(0);
+    return std::min(d_m / (S(4) * tau_), std::sqrt(max_acceleration_ * d_m));
   }
 
   /// Removes the part of the motion along the unit vector n that has a positive component
   /// (v, a and j along n become at most zero): a reference that must not move further that
   /// way, e.g. into an obstacle or the ground. Leaves the rest of the motion as it is.
-  void stop_along(const Eigen::Vector3d& n) noexcept {
+  void stop_along(const Vector3& n) noexcept {
     if (!n.allFinite()) return;
-    for (Eigen::Vector3d* d : {&x_.v, &x_.a, &x_.j, &x_.s}) {
-      const double c = d->dot(n);
-      if (c > 0.0) *d -= c * n;
+    for (Vector3* d : {&x_.v, &x_.a, &x_.j, &x_.s}) {
+      const S c = d->dot(n);
+      if (c > S(0)) *d -= c * n;
     }
   }
 
   /// Moves the reference position (a projection out of a forbidden region), keeping its rates.
-  void set_position(const Eigen::Vector3d& p) noexcept {
+  void set_position(const Vector3& p) noexcept {
     if (p.allFinite()) x_.p = p;
   }
 
-  const ShapedReference& state() const noexcept { return x_; }
+  const State& state() const noexcept { return x_; }
   const ReferenceShaperParams& params() const noexcept { return p_; }
+  /// p.enabled() of the parameters, kept for the per-cycle branch.
+  bool enabled() const noexcept { return enabled_; }
 
  private:
-  static Eigen::Vector3d saturate(const Eigen::Vector3d& x, double max_norm) noexcept {
-    const double n2 = x.squaredNorm();
+  static Vector3 saturate(const Vector3& x, S max_norm) noexcept {
+    const S n2 = x.squaredNorm();
     if (!(n2 > max_norm * max_norm)) return x;
     return x * (max_norm / std::sqrt(n2));
   }
 
   ReferenceShaperParams p_;
-  double k1_ = 0.0, k2_ = 0.0, k3_ = 0.0, kp_ = 0.0, tau_ = 0.0;
-  ShapedReference x_{};
+  bool enabled_;
+  S max_acceleration_, max_jerk_, max_snap_;
+  S k1_ = S(0), k2_ = S(0), k3_ = S(0), kp_ = S(0), tau_ = S(0);
+  State x_{};
 };
+using ReferenceShaper = ReferenceShaperT<double>;
+using ReferenceShaperF = ReferenceShaperT<float>;
 
 }  // namespace geoflight::planning
