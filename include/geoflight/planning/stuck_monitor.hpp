@@ -2,6 +2,10 @@
 // Local-minimum detection for the APF planners: no force for a while, or no progress toward
 // the goal over a window. Shared by the offline chart, the dynamic APF and the escape of
 // local_minimum.hpp. Header-only, allocation-free.
+//
+// Scalar: StuckMonitorT<S> judges in S (float for a single-precision flight build); the
+// parameters stay double and are rounded to S at construction. StuckMonitor is
+// StuckMonitorT<double>, comparison for comparison.
 
 #include <algorithm>
 
@@ -47,32 +51,39 @@ struct StuckParams {
 };
 
 /// The stuck test of StuckParams as a small state machine; no memory beyond a few scalars.
-class StuckMonitor {
+template <class S>
+class StuckMonitorT {
  public:
-  explicit StuckMonitor(const StuckParams& p = StuckParams{}) noexcept : p_(p) {}
+  /// `p` should pass p.check().
+  explicit StuckMonitorT(const StuckParams& p = StuckParams{}) noexcept
+      : min_force_(static_cast<S>(p.min_force)),
+        force_hold_s_(static_cast<S>(p.force_hold_s)),
+        window_s_(static_cast<S>(p.window_s)),
+        min_progress_m_(static_cast<S>(p.min_progress_m)),
+        active_beyond_m_(static_cast<S>(p.active_beyond_m)) {}
 
-  void reset(double t_s, double distance_m) noexcept {
+  void reset(S t_s, S distance_m) noexcept {
     window_start_s_ = t_s;
     window_best_m_ = distance_m;
     best_m_ = distance_m;
-    low_force_since_s_ = -1.0;
+    low_force_since_s_ = S(-1);
   }
 
   /// Returns true when stuck. distance_m = |q - q_goal|, force = |F_total| (unfiltered).
-  bool update(double t_s, double distance_m, double force) noexcept {
+  bool update(S t_s, S distance_m, S force) noexcept {
     best_m_ = std::min(best_m_, distance_m);
-    if (distance_m <= p_.active_beyond_m) {
+    if (distance_m <= active_beyond_m_) {
       reset(t_s, distance_m);
       return false;
     }
-    if (force < p_.min_force) {
-      if (low_force_since_s_ < 0.0) low_force_since_s_ = t_s;
-      if (t_s - low_force_since_s_ >= p_.force_hold_s) return true;
+    if (force < min_force_) {
+      if (low_force_since_s_ < S(0)) low_force_since_s_ = t_s;
+      if (t_s - low_force_since_s_ >= force_hold_s_) return true;
     } else {
-      low_force_since_s_ = -1.0;
+      low_force_since_s_ = S(-1);
     }
-    if (t_s - window_start_s_ >= p_.window_s) {
-      if (window_best_m_ - best_m_ < p_.min_progress_m) return true;
+    if (t_s - window_start_s_ >= window_s_) {
+      if (window_best_m_ - best_m_ < min_progress_m_) return true;
       window_start_s_ = t_s;
       window_best_m_ = best_m_;
     }
@@ -80,11 +91,17 @@ class StuckMonitor {
   }
 
  private:
-  StuckParams p_;
-  double window_start_s_ = 0.0;
-  double window_best_m_ = 0.0;
-  double best_m_ = 0.0;
-  double low_force_since_s_ = -1.0;
+  S min_force_;
+  S force_hold_s_;
+  S window_s_;
+  S min_progress_m_;
+  S active_beyond_m_;
+  S window_start_s_ = S(0);
+  S window_best_m_ = S(0);
+  S best_m_ = S(0);
+  S low_force_since_s_ = S(-1);
 };
+using StuckMonitor = StuckMonitorT<double>;
+using StuckMonitorF = StuckMonitorT<float>;
 
 }  // namespace geoflight::planning
