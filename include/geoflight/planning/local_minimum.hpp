@@ -45,6 +45,11 @@
 //     escape.update(q, apf.goal(), dt);
 //     apf.step(q, dt, escape);
 // The wrapper forwards every influence of the inner source unchanged and adds the vortex.
+//
+// Scalar: LocalMinimumEscapeCoreT<S> and LocalMinimumEscapeT<S, Source> work in S (float for
+// a single-precision flight build, with a source taking RepulsionAccumulatorT<S>); the
+// parameters stay double (checked once) and are rounded to S at construction. The double
+// names (LocalMinimumEscapeCore, LocalMinimumEscape<Source>) are S = double, op for op.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -101,25 +106,37 @@ inline const char* to_string(EscapeState s) noexcept {
 
 /// The detection and the vortex as a small state machine, independent of any source: feed it
 /// the raw eq. (22) terms once per cycle (update), ask it for the field at q (vortex).
-class LocalMinimumEscapeCore {
+template <class S>
+class LocalMinimumEscapeCoreT {
  public:
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+
   static ParamError check(const LocalMinimumParams& p) noexcept { return p.check(); }
   /// No-throw construction: empty, with `error` set, when check(p) fails.
-  static std::optional<LocalMinimumEscapeCore> create(const LocalMinimumParams& p, ParamError& error) noexcept {
+  static std::optional<LocalMinimumEscapeCoreT> create(const LocalMinimumParams& p, ParamError& error) noexcept {
     error = check(p);
     if (error) return std::nullopt;
-    return LocalMinimumEscapeCore(unchecked, p);
+    return LocalMinimumEscapeCoreT(unchecked, p);
   }
 #if GEOFLIGHT_HAS_EXCEPTIONS
   /// Throws std::invalid_argument when check(p) fails.
-  explicit LocalMinimumEscapeCore(const LocalMinimumParams& p = LocalMinimumParams{})
-      : LocalMinimumEscapeCore(throw_if_error(check(p)), p) {}
+  explicit LocalMinimumEscapeCoreT(const LocalMinimumParams& p = LocalMinimumParams{})
+      : LocalMinimumEscapeCoreT(throw_if_error(check(p)), p) {}
 #endif
   /// `p` must pass check(p).
-  LocalMinimumEscapeCore(Unchecked, const LocalMinimumParams& p) noexcept : p_(p), monitor_(p.detect) {}
+  LocalMinimumEscapeCoreT(Unchecked, const LocalMinimumParams& p) noexcept
+      : p_(p),
+        monitor_(p.detect),
+        vortex_gain_(static_cast<S>(p.vortex_gain)),
+        fade_fraction_(static_cast<S>(p.fade_fraction)),
+        release_distance_m_(static_cast<S>(p.release_distance_m)),
+        escape_timeout_s_(static_cast<S>(p.escape_timeout_s)),
+        side_deadband_(static_cast<S>(p.side_deadband)),
+        probe_distance_m_(static_cast<S>(p.probe_distance_m)),
+        active_beyond_m_(static_cast<S>(p.detect.active_beyond_m)) {}
 
   /// Restarts detection for a (new) goal; keeps the counters.
-  void reset(double t_s, const Eigen::Vector3d& q, const Eigen::Vector3d& goal) noexcept {
+  void reset(S t_s, const Vector3& q, const Vector3& goal) noexcept {
     goal_ = goal;
     state_ = EscapeState::kIdle;
     monitor_.reset(t_s, (goal - q).norm());
@@ -129,21 +146,20 @@ class LocalMinimumEscapeCore {
 
   /// One cycle at time t_s with the raw (vortex-free) attraction and repulsion at q.
   /// started_this_cycle() tells whether a minimum was detected in this call.
-  void update(double t_s, const Eigen::Vector3d& q, const Eigen::Vector3d& goal, const Eigen::Vector3d& f_att,
-              const Eigen::Vector3d& f_rep) noexcept {
+  void update(S t_s, const Vector3& q, const Vector3& goal, const Vector3& f_att, const Vector3& f_rep) noexcept {
     started_ = false;
-    if (!has_goal_ || (goal - goal_).squaredNorm() > 0.0) reset(t_s, q, goal);
-    const double dist = (goal - q).norm();
+    if (!has_goal_ || (goal - goal_).squaredNorm() > S(0)) reset(t_s, q, goal);
+    const S dist = (goal - q).norm();
     switch (state_) {
       case EscapeState::kIdle:
         if (monitor_.update(t_s, dist, (f_att + f_rep).norm())) start(t_s, q, f_rep, dist);
         break;
       case EscapeState::kEscaping:
-        if (dist < trigger_distance_m_ - p_.release_distance_m || dist <= p_.detect.active_beyond_m) {
+        if (dist < trigger_distance_m_ - release_distance_m_ || dist <= active_beyond_m_) {
           ++escaped_;
           state_ = EscapeState::kIdle;
           monitor_.reset(t_s, dist);
-        } else if (t_s - since_s_ >= p_.escape_timeout_s) {
+        } else if (t_s - since_s_ >= escape_timeout_s_) {
           if (flips_ < p_.max_side_flips) {
             ++flips_;
             side_ = -side_;
@@ -160,37 +176,36 @@ class LocalMinimumEscapeCore {
 
   /// The vortex field at q (zero unless escaping), given the raw terms there, the clearance
   /// to the nearest obstacle and the range of influence eta_0.
-  Eigen::Vector3d vortex(const Eigen::Vector3d& f_att, const Eigen::Vector3d& f_rep, double min_eta_m,
-                         double eta0_m) const noexcept {
-    if (state_ != EscapeState::kEscaping || !(min_eta_m < eta0_m)) return Eigen::Vector3d::Zero();
-    const Eigen::Vector3d t = tangent(f_rep);
+  Vector3 vortex(const Vector3& f_att, const Vector3& f_rep, S min_eta_m, S eta0_m) const noexcept {
+    if (state_ != EscapeState::kEscaping || !(min_eta_m < eta0_m)) return Vector3::Zero();
+    const Vector3 t = tangent(f_rep);
     if (t.isZero()) return t;
-    const double w = std::clamp((eta0_m - min_eta_m) / (p_.fade_fraction * eta0_m), 0.0, 1.0);
-    return (side_ * w * p_.vortex_gain * f_att.norm()) * t;
+    const S w = std::clamp((eta0_m - min_eta_m) / (fade_fraction_ * eta0_m), S(0), S(1));
+    return (static_cast<S>(side_) * w * vortex_gain_ * f_att.norm()) * t;
   }
 
   /// The circulation sense chosen at detection from |f_rep| probed at q + t and q - t (the
   /// weaker side wins unless the two are within 10 %). Call right after a detecting update().
-  void choose_side_by_probes(double rep_plus, double rep_minus) noexcept {
+  void choose_side_by_probes(S rep_plus, S rep_minus) noexcept {
     if (!started_) return;
-    const double hi = std::max(rep_plus, rep_minus);
-    if (hi > 0.0 && std::abs(rep_plus - rep_minus) > 0.1 * hi) side_ = rep_plus < rep_minus ? 1 : -1;
+    const S hi = std::max(rep_plus, rep_minus);
+    if (hi > S(0) && std::abs(rep_plus - rep_minus) > S(0.1) * hi) side_ = rep_plus < rep_minus ? 1 : -1;
   }
 
   /// update(), and at a detection the side chosen by probing the repulsion of `source` at
   /// q +- probe_distance_m t (choose_side_by_probes); both planners' cycle of the escape.
   template <class Source>
-  void update_probing(double t_s, const Eigen::Vector3d& q, const Eigen::Vector3d& goal, const Eigen::Vector3d& f_att,
-                      const Eigen::Vector3d& f_rep, Source&& source, double eta_min_m) noexcept {
+  void update_probing(S t_s, const Vector3& q, const Vector3& goal, const Vector3& f_att, const Vector3& f_rep,
+                      Source&& source, S eta_min_m) noexcept {
     update(t_s, q, goal, f_att, f_rep);
-    const double L = p_.probe_distance_m;
-    if (!started_ || !(L > 0.0)) return;
-    auto repulsion_at = [&](const Eigen::Vector3d& x) {
-      RepulsionAccumulator acc(x, eta_min_m);
+    const S L = probe_distance_m_;
+    if (!started_ || !(L > S(0))) return;
+    auto repulsion_at = [&](const Vector3& x) {
+      RepulsionAccumulatorT<S> acc(x, eta_min_m);
       source(x, acc);
       return acc.force().norm();
     };
-    const Eigen::Vector3d t = tangent(f_rep);
+    const Vector3 t = tangent(f_rep);
     choose_side_by_probes(repulsion_at(q + L * t), repulsion_at(q - L * t));
   }
 
@@ -204,94 +219,110 @@ class LocalMinimumEscapeCore {
 
   /// unit(z x n) for n = f_rep / |f_rep|: horizontal, tangent to the obstacle; zero when the
   /// repulsion has no horizontal part.
-  static Eigen::Vector3d tangent(const Eigen::Vector3d& f_rep) noexcept {
-    const Eigen::Vector3d t(-f_rep.y(), f_rep.x(), 0.0);  // z x f_rep with z = (0, 0, 1)
-    const double n = t.norm();
-    if (!(n > 1e-9)) return Eigen::Vector3d::Zero();
+  static Vector3 tangent(const Vector3& f_rep) noexcept {
+    const Vector3 t(-f_rep.y(), f_rep.x(), S(0));  // z x f_rep with z = (0, 0, 1)
+    const S n = t.norm();
+    if (!(n > S(1e-9))) return Vector3::Zero();
     return t / n;
   }
 
  private:
-  void start(double t_s, const Eigen::Vector3d& q, const Eigen::Vector3d& f_rep, double dist) noexcept {
+  void start(S t_s, const Vector3& q, const Vector3& f_rep, S dist) noexcept {
     ++detected_;
     started_ = true;
     state_ = EscapeState::kEscaping;
     since_s_ = t_s;
     trigger_distance_m_ = dist;
     flips_ = 0;
-    const Eigen::Vector3d t = tangent(f_rep);
-    const Eigen::Vector3d e = dist > 0.0 ? Eigen::Vector3d((goal_ - q) / dist) : Eigen::Vector3d::Zero();
-    const double c = t.dot(e);
-    side_ = std::abs(c) < p_.side_deadband ? p_.default_side : (c > 0.0 ? 1 : -1);
+    const Vector3 t = tangent(f_rep);
+    const Vector3 e = dist > S(0) ? Vector3((goal_ - q) / dist) : Vector3::Zero();
+    const S c = t.dot(e);
+    side_ = std::abs(c) < side_deadband_ ? p_.default_side : (c > S(0) ? 1 : -1);
   }
 
   LocalMinimumParams p_;
-  StuckMonitor monitor_;
-  Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
+  StuckMonitorT<S> monitor_;
+  S vortex_gain_;
+  S fade_fraction_;
+  S release_distance_m_;
+  S escape_timeout_s_;
+  S side_deadband_;
+  S probe_distance_m_;
+  S active_beyond_m_;
+  Vector3 goal_ = Vector3::Zero();
   bool has_goal_ = false;
   EscapeState state_ = EscapeState::kIdle;
-  double since_s_ = 0.0;
-  double trigger_distance_m_ = 0.0;
+  S since_s_ = S(0);
+  S trigger_distance_m_ = S(0);
   int side_ = 1;
   bool started_ = false;
   int flips_ = 0;
   int detected_ = 0;
   int escaped_ = 0;
 };
+using LocalMinimumEscapeCore = LocalMinimumEscapeCoreT<double>;
+using LocalMinimumEscapeCoreF = LocalMinimumEscapeCoreT<float>;
 
 /// A source wrapping another source: forwards its influences and adds the vortex while
 /// escaping. Holds a reference to the inner source (which must outlive it) and its own clock.
-template <class Source>
-class LocalMinimumEscape {
+/// The inner source takes (const Eigen::Matrix<S, 3, 1>&, RepulsionAccumulatorT<S>&).
+template <class S, class Source>
+class LocalMinimumEscapeT {
  public:
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+
   static ParamError check(const ApfParams& apf, const LocalMinimumParams& p) noexcept {
     if (const ParamError e = p.check()) return e;
     return apf.check();
   }
   /// No-throw construction: empty, with `error` set, when check(apf, p) fails.
-  static std::optional<LocalMinimumEscape> create(Source& inner, const ApfParams& apf, const LocalMinimumParams& p,
-                                                  ParamError& error) noexcept {
+  static std::optional<LocalMinimumEscapeT> create(Source& inner, const ApfParams& apf, const LocalMinimumParams& p,
+                                                   ParamError& error) noexcept {
     error = check(apf, p);
     if (error) return std::nullopt;
-    return LocalMinimumEscape(unchecked, inner, apf, p);
+    return LocalMinimumEscapeT(unchecked, inner, apf, p);
   }
 #if GEOFLIGHT_HAS_EXCEPTIONS
   /// Throws std::invalid_argument when check(apf, p) fails.
-  LocalMinimumEscape(Source& inner, const ApfParams& apf, const LocalMinimumParams& p = LocalMinimumParams{})
-      : LocalMinimumEscape(throw_if_error(check(apf, p)), inner, apf, p) {}
+  LocalMinimumEscapeT(Source& inner, const ApfParams& apf, const LocalMinimumParams& p = LocalMinimumParams{})
+      : LocalMinimumEscapeT(throw_if_error(check(apf, p)), inner, apf, p) {}
 #endif
   /// The arguments must pass check(apf, p).
-  LocalMinimumEscape(Unchecked, Source& inner, const ApfParams& apf, const LocalMinimumParams& p) noexcept
-      : inner_(&inner), apf_(apf), core_(unchecked, p) {}
+  LocalMinimumEscapeT(Unchecked, Source& inner, const ApfParams& apf, const LocalMinimumParams& p) noexcept
+      : inner_(&inner), law_(apf), core_(unchecked, p) {}
 
   /// Once per planner cycle, before DynamicApf::step at the same q: evaluates the raw eq. (22)
   /// terms through the inner source, advances detection and the escape state by dt_s.
-  void update(const Eigen::Vector3d& q, const Eigen::Vector3d& goal, double dt_s) noexcept {
-    if (dt_s > 0.0) t_s_ += dt_s;
+  void update(const Vector3& q, const Vector3& goal, S dt_s) noexcept {
+    if (dt_s > S(0)) t_s_ += dt_s;
     goal_ = goal;
-    const ApfForce F = total_force(q, goal, apf_, *inner_);
-    core_.update_probing(t_s_, q, goal, F.attractive, F.repulsive, *inner_, apf_.eta_min_m);
+    const ApfForceT<S> F = total_force<S>(q, goal, law_, *inner_);
+    core_.update_probing(t_s_, q, goal, F.attractive, F.repulsive, *inner_, law_.eta_min_m);
   }
 
   /// The source interface: the inner source's influences, then the vortex at q.
-  void operator()(const Eigen::Vector3d& q, RepulsionAccumulator& acc) const noexcept {
+  void operator()(const Vector3& q, RepulsionAccumulatorT<S>& acc) const noexcept {
     (*inner_)(q, acc);
     if (!core_.escaping()) return;
-    const Eigen::Vector3d f_att = attractive_force(q, goal_, apf_.attractive);
-    acc.add_force(core_.vortex(f_att, acc.force(), acc.min_eta_m(), apf_.repulsive.eta0_m));
+    const Vector3 f_att = attractive_force<S>(q, goal_, law_.attractive);
+    acc.add_force(core_.vortex(f_att, acc.force(), acc.min_eta_m(), law_.repulsive.eta0_m));
   }
 
-  const LocalMinimumEscapeCore& core() const noexcept { return core_; }
+  const LocalMinimumEscapeCoreT<S>& core() const noexcept { return core_; }
   int local_minima_escaped() const noexcept { return core_.local_minima_escaped(); }
   int local_minima_detected() const noexcept { return core_.local_minima_detected(); }
   bool escaping() const noexcept { return core_.escaping(); }
 
  private:
   Source* inner_;
-  ApfParams apf_;
-  LocalMinimumEscapeCore core_;
-  Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
-  double t_s_ = 0.0;
+  ApfLawT<S> law_;  ///< the ApfParams rounded once to S
+  LocalMinimumEscapeCoreT<S> core_;
+  Vector3 goal_ = Vector3::Zero();
+  S t_s_ = S(0);
 };
+template <class Source>
+using LocalMinimumEscape = LocalMinimumEscapeT<double, Source>;
+template <class Source>
+using LocalMinimumEscapeF = LocalMinimumEscapeT<float, Source>;
 
 }  // namespace geoflight::planning
