@@ -36,11 +36,12 @@ namespace detail {
 
 /// Removes the part of the step v that heads into the obstacles (against the repulsion).
 /// True when it acted.
-inline bool remove_inward(Eigen::Vector3d& v, const Eigen::Vector3d& repulsion) noexcept {
-  const double n = repulsion.norm();
-  if (!(n > 0.0) || !std::isfinite(n)) return false;
-  const double inward = -v.dot(repulsion) / n;
-  if (!(inward > 0.0)) return false;
+template <class S>
+bool remove_inward(Eigen::Matrix<S, 3, 1>& v, const Eigen::Matrix<S, 3, 1>& repulsion) noexcept {
+  const S n = repulsion.norm();
+  if (!(n > S(0)) || !std::isfinite(n)) return false;
+  const S inward = -v.dot(repulsion) / n;
+  if (!(inward > S(0))) return false;
   v += (inward / n) * repulsion;
   return true;
 }
@@ -48,10 +49,11 @@ inline bool remove_inward(Eigen::Vector3d& v, const Eigen::Vector3d& repulsion) 
 /// The ground as an obstacle: once a point has climbed above ground_clearance_m (`armed`), it is
 /// kept there (NED: z <= -ground_clearance_m) unless the goal itself is lower (a landing).
 /// Infinite clearance: no ground. True when it acted.
-inline bool keep_above_ground(Eigen::Vector3d& p, const Eigen::Vector3d& goal, double ground_clearance_m,
-                              bool& armed) noexcept {
+template <class S>
+bool keep_above_ground(Eigen::Matrix<S, 3, 1>& p, const Eigen::Matrix<S, 3, 1>& goal, S ground_clearance_m,
+                       bool& armed) noexcept {
   if (!std::isfinite(ground_clearance_m)) return false;
-  const double floor_z = -ground_clearance_m;
+  const S floor_z = -ground_clearance_m;
   if (p.z() <= floor_z) armed = true;
   if (!armed || goal.z() > floor_z || !(p.z() > floor_z)) return false;
   p.z() = floor_z;
@@ -303,44 +305,71 @@ struct DynamicApfParams {
 };
 
 /// The planner's reference for the position controller.
-struct DesiredState {
-  Eigen::Vector3d p_d = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_d = Eigen::Vector3d::Zero();
-  Eigen::Vector3d a_d = Eigen::Vector3d::Zero();
-  double yaw_rad = 0.0;          ///< phi_k
-  double yaw_rate_radps = 0.0;   ///< omega_phi
-  double yaw_accel_radps2 = 0.0; ///< a_phi
+template <class S>
+struct DesiredStateT {
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+  Vector3 p_d = Vector3::Zero();
+  Vector3 v_d = Vector3::Zero();
+  Vector3 a_d = Vector3::Zero();
+  S yaw_rad = S(0);          ///< phi_k
+  S yaw_rate_radps = S(0);   ///< omega_phi
+  S yaw_accel_radps2 = S(0); ///< a_phi
   ApfStatus status = ApfStatus::running;
-  ApfForce force{};              ///< the unfiltered eq. (22) terms of this step
-  double t_s = 0.0;
+  ApfForceT<S> force{};      ///< the unfiltered eq. (22) terms of this step
+  S t_s = S(0);
 };
+using DesiredState = DesiredStateT<double>;
+using DesiredStateF = DesiredStateT<float>;
 
-class DynamicApf {
+/// The dynamic APF in S (float for a single-precision flight build, with a source taking
+/// RepulsionAccumulatorT<S>). DynamicApfParams stay double (checked once); what a cycle reads
+/// is rounded to S at construction. DynamicApf is DynamicApfT<double>, operation for operation.
+/// The planner's clock t_s is S too: in float it accumulates dt with a relative error of about
+/// k 2^-24 after k cycles, which only moves the alpha schedule and the stuck windows.
+template <class S>
+class DynamicApfT {
  public:
+  using Vector3 = Eigen::Matrix<S, 3, 1>;
+  using State = DesiredStateT<S>;
+
   static ParamError check(const DynamicApfParams& p) noexcept { return p.check(); }
   /// No-throw construction: empty, with `error` set, when check(p) fails.
-  static std::optional<DynamicApf> create(const DynamicApfParams& p, ParamError& error) noexcept {
+  static std::optional<DynamicApfT> create(const DynamicApfParams& p, ParamError& error) noexcept {
     error = check(p);
     if (error) return std::nullopt;
-    return DynamicApf(unchecked, p);
+    return DynamicApfT(unchecked, p);
   }
 #if GEOFLIGHT_HAS_EXCEPTIONS
   /// Throws std::invalid_argument when check(p) fails.
-  explicit DynamicApf(const DynamicApfParams& p) : DynamicApf(throw_if_error(check(p)), p) {}
+  explicit DynamicApfT(const DynamicApfParams& p) : DynamicApfT(throw_if_error(check(p)), p) {}
 #endif
   /// `p` must pass check(p) (which covers the filter's and the shaper's parameters).
-  DynamicApf(Unchecked, const DynamicApfParams& p) noexcept
-      : p_(p), filter_(unchecked, p.alpha), stuck_(p.stuck), shaper_(unchecked, p.shaper) {}
+  DynamicApfT(Unchecked, const DynamicApfParams& p) noexcept
+      : law_(p.apf),
+        filter_(unchecked, p.alpha),
+        stuck_(p.stuck),
+        shaper_(unchecked, p.shaper),
+        goal_tolerance_m_(static_cast<S>(p.goal_tolerance_m)),
+        max_speed_mps_(static_cast<S>(p.max_speed_mps)),
+        max_time_s_(static_cast<S>(p.max_time_s)),
+        reference_clearance_m_(static_cast<S>(p.reference_clearance_m)),
+        ground_clearance_m_(static_cast<S>(p.ground_clearance_m)),
+        max_lead_m_(static_cast<S>(p.max_lead_m)),
+        max_iterations_(p.max_iterations),
+        has_ground_(std::isfinite(p.ground_clearance_m)),
+        has_lead_bound_(std::isfinite(p.max_lead_m)),
+        has_reference_clearance_(std::isfinite(p.reference_clearance_m)),
+        hold_when_stuck_(p.hold_when_stuck) {}
 
   /// Starts at rest at p0 (v = 0; unshaped, the first a_d is v_1 / T_s: use the filter or the
   /// shaper to soften it).
-  void reset(const Eigen::Vector3d& p0, const Eigen::Vector3d& goal, double yaw0_rad = 0.0) noexcept {
+  void reset(const Vector3& p0, const Vector3& goal, S yaw0_rad = S(0)) noexcept {
     goal_ = goal;
-    out_ = DesiredState{};
+    out_ = State{};
     out_.p_d = p0;
     out_.yaw_rad = yaw0_rad;
     filter_.reset();
-    stuck_.reset(0.0, (goal - p0).norm());
+    stuck_.reset(S(0), (goal - p0).norm());
     shaper_.reset(p0);
     cycle_start_ = shaper_.state();
     apf_p_ = p0;
@@ -354,7 +383,7 @@ class DynamicApf {
   }
 
   /// A new goal (a goal sequence) keeps the motion state; it restarts the stuck window only.
-  void set_goal(const Eigen::Vector3d& goal) noexcept {
+  void set_goal(const Vector3& goal) noexcept {
     goal_ = goal;
     out_.status = ApfStatus::running;
     holding_ = false;
@@ -365,11 +394,11 @@ class DynamicApf {
   /// holds, as on its own detection, until set_goal() or reset().
   void set_stuck() noexcept {
     out_.status = ApfStatus::stuck;
-    holding_ = p_.hold_when_stuck;
+    holding_ = hold_when_stuck_;
   }
 
-  const Eigen::Vector3d& goal() const noexcept { return goal_; }
-  const DesiredState& state() const noexcept { return out_; }
+  const Vector3& goal() const noexcept { return goal_; }
+  const State& state() const noexcept { return out_; }
   /// True while the reference is held because the planner is stuck.
   bool holding() const noexcept { return holding_; }
   /// Planner cycles in which a clearance or ground guard stopped the reference.
@@ -387,37 +416,36 @@ class DynamicApf {
   /// `stuck` stays set until reset() or set_goal(). A non-positive dt leaves the state
   /// unchanged. `source` must not throw.
   template <class Source>
-  const DesiredState& step(const Eigen::Vector3d& q, double dt_s, Source&& source, double yaw_rate_radps = 0.0,
-                           const Eigen::Vector3d* vehicle_p = nullptr) noexcept {
-    if (!(dt_s > 0.0)) return out_;
-    const double w_prev = out_.yaw_rate_radps;
-    out_.force = total_force(q, goal_, p_.apf, source);
-    Eigen::Vector3d v = filter_.update(out_.force.total, out_.t_s);  // eq. (30)
-    const double speed = v.norm();
-    if (speed > p_.max_speed_mps) v *= p_.max_speed_mps / speed;
+  const State& step(const Vector3& q, S dt_s, Source&& source, S yaw_rate_radps = S(0),
+                    const Vector3* vehicle_p = nullptr) noexcept {
+    if (!(dt_s > S(0))) return out_;
+    const S w_prev = out_.yaw_rate_radps;
+    out_.force = total_force<S>(q, goal_, law_, source);
+    Vector3 v = filter_.update(out_.force.total, out_.t_s);  // eq. (30)
+    const S speed = v.norm();
+    if (speed > max_speed_mps_) v *= max_speed_mps_ / speed;
     if (holding_) v.setZero();
     // Take-off: straight up to the ground's clearance before any horizontal motion (near the
     // ground a planar lidar's returns fall in the map's ground band, so the map is blind there).
-    if (std::isfinite(p_.ground_clearance_m) && !floor_armed_ && goal_.z() <= -p_.ground_clearance_m)
-      v = Eigen::Vector3d(0.0, 0.0, -v.norm());
-    if (vehicle_p != nullptr && std::isfinite(p_.max_lead_m)) limit_lead(v, *vehicle_p);
+    if (has_ground_ && !floor_armed_ && goal_.z() <= -ground_clearance_m_) v = Vector3(S(0), S(0), -v.norm());
+    if (vehicle_p != nullptr && has_lead_bound_) limit_lead(v, *vehicle_p);
     guarded_ = false;
-    if (out_.force.min_eta_m < p_.reference_clearance_m) guarded_ |= detail::remove_inward(v, out_.force.repulsive);
-    const Eigen::Vector3d v_prev = apf_v_;
+    if (out_.force.min_eta_m < reference_clearance_m_) guarded_ |= detail::remove_inward<S>(v, out_.force.repulsive);
+    const Vector3 v_prev = apf_v_;
     apf_p_ += v * dt_s;
     apf_v_ = v;
-    guarded_ |= detail::keep_above_ground(apf_p_, goal_, p_.ground_clearance_m, floor_armed_);
-    if (!shaper_.params().enabled()) {
+    guarded_ |= detail::keep_above_ground<S>(apf_p_, goal_, ground_clearance_m_, floor_armed_);
+    if (!shaper_.enabled()) {
       out_.p_d = apf_p_;
       out_.v_d = v;
       out_.a_d = (v - v_prev) / dt_s;
     } else {
       cycle_start_ = shaper_.state();
-      Eigen::Vector3d v_cmd = shaper_.tracking_command(apf_p_, apf_v_);
+      Vector3 v_cmd = shaper_.tracking_command(apf_p_, apf_v_);
       guard_shaped(source, v_cmd);
       cycle_snap_ = shaper_.step(v_cmd, dt_s).s;
       floor_shaped();
-      const ShapedReference& y = shaper_.state();
+      const ShapedReferenceT<S>& y = shaper_.state();
       out_.p_d = y.p;
       out_.v_d = y.v;
       out_.a_d = y.a;
@@ -429,16 +457,16 @@ class DynamicApf {
     out_.t_s += dt_s;
     ++iterations_;
 
-    const double dist = (goal_ - q).norm();
+    const S dist = (goal_ - q).norm();
     const bool stuck_now = stuck_.update(out_.t_s, dist, out_.force.total.norm());
-    if (dist < p_.goal_tolerance_m) {
+    if (dist < goal_tolerance_m_) {
       out_.status = ApfStatus::reached;
     } else if (out_.status == ApfStatus::stuck || stuck_now) {
       out_.status = ApfStatus::stuck;
-      holding_ = p_.hold_when_stuck;
-    } else if (iterations_ >= p_.max_iterations) {
+      holding_ = hold_when_stuck_;
+    } else if (iterations_ >= max_iterations_) {
       out_.status = ApfStatus::max_iterations;
-    } else if (out_.t_s >= p_.max_time_s) {
+    } else if (out_.t_s >= max_time_s_) {
       out_.status = ApfStatus::max_time;
     } else {
       out_.status = ApfStatus::running;
@@ -447,25 +475,25 @@ class DynamicApf {
   }
 
   /// The APF's own kinematic point (the paper's p_d; the shaped reference follows it).
-  const Eigen::Vector3d& apf_point() const noexcept { return apf_p_; }
+  const Vector3& apf_point() const noexcept { return apf_p_; }
 
   /// The shaped reference tau_s after the start of the last cycle (0 <= tau_s <= its dt): the
   /// polynomial of the cycle's constant snap, so that a controller faster than the planner
   /// flies a smooth reference. Unshaped, the end of the cycle (the paper's held reference).
-  state::FlatReference reference_at(double tau_s) const noexcept {
-    state::FlatReference r;
+  state::FlatReferenceT<S> reference_at(S tau_s) const noexcept {
+    state::FlatReferenceT<S> r;
     r.yaw = out_.yaw_rad;
     r.yaw_rate = out_.yaw_rate_radps;
-    if (!shaper_.params().enabled() || guarded_) {
+    if (!shaper_.enabled() || guarded_) {
       r.p = out_.p_d;
       r.v = out_.v_d;
       r.a = out_.a_d;
       if (guarded_) r.j = shaper_.state().j;
       return r;
     }
-    const ShapedReference& x = cycle_start_;
-    const Eigen::Vector3d& s = cycle_snap_;
-    const double t = tau_s, t2 = t * t / 2.0, t3 = t2 * t / 3.0, t4 = t3 * t / 4.0;
+    const ShapedReferenceT<S>& x = cycle_start_;
+    const Vector3& s = cycle_snap_;
+    const S t = tau_s, t2 = t * t / S(2), t3 = t2 * t / S(3), t4 = t3 * t / S(4);
     r.p = x.p + x.v * t + x.a * t2 + x.j * t3 + s * t4;
     r.v = x.v + x.a * t + x.j * t2 + s * t3;
     r.a = x.a + x.j * t + s * t2;
@@ -477,14 +505,14 @@ class DynamicApf {
  private:
   /// Removes the command's component that pulls the reference further ahead of the vehicle,
   /// faded in between half the bound and the bound.
-  void limit_lead(Eigen::Vector3d& v, const Eigen::Vector3d& vehicle_p) const noexcept {
-    const Eigen::Vector3d lead = apf_p_ - vehicle_p;
-    const double n = lead.norm();
-    if (!(n > 0.5 * p_.max_lead_m) || !std::isfinite(n)) return;
-    const Eigen::Vector3d u = lead / n;
-    const double along = v.dot(u);
-    if (along <= 0.0) return;
-    const double w = std::min(1.0, (n - 0.5 * p_.max_lead_m) / (0.5 * p_.max_lead_m));
+  void limit_lead(Vector3& v, const Vector3& vehicle_p) const noexcept {
+    const Vector3 lead = apf_p_ - vehicle_p;
+    const S n = lead.norm();
+    if (!(n > S(0.5) * max_lead_m_) || !std::isfinite(n)) return;
+    const Vector3 u = lead / n;
+    const S along = v.dot(u);
+    if (along <= S(0)) return;
+    const S w = std::min(S(1), (n - S(0.5) * max_lead_m_) / (S(0.5) * max_lead_m_));
     v -= w * along * u;
   }
 
@@ -493,21 +521,21 @@ class DynamicApf {
   /// before reference_clearance_m (ReferenceShaper::stopping_speed), and inside it the motion
   /// toward the obstacle is removed. The clearance is queried where the reference is.
   template <class Source>
-  void guard_shaped(Source&& source, Eigen::Vector3d& v_cmd) noexcept {
-    if (!std::isfinite(p_.reference_clearance_m)) return;
-    const Eigen::Vector3d& p = shaper_.state().p;
-    RepulsionAccumulator acc(p, p_.apf.eta_min_m);
+  void guard_shaped(Source&& source, Vector3& v_cmd) noexcept {
+    if (!has_reference_clearance_) return;
+    const Vector3& p = shaper_.state().p;
+    RepulsionAccumulatorT<S> acc(p, law_.eta_min_m);
     source(p, acc);
-    const double n = acc.force().norm();
-    if (!(n > 0.0) || !std::isfinite(n) || !std::isfinite(acc.min_eta_m())) return;
-    const Eigen::Vector3d in = -acc.force() / n;  // toward the obstacles
-    const double margin = acc.min_eta_m() - p_.reference_clearance_m;
-    if (margin <= 0.0) {
+    const S n = acc.force().norm();
+    if (!(n > S(0)) || !std::isfinite(n) || !std::isfinite(acc.min_eta_m())) return;
+    const Vector3 in = -acc.force() / n;  // toward the obstacles
+    const S margin = acc.min_eta_m() - reference_clearance_m_;
+    if (margin <= S(0)) {
       shaper_.stop_along(in);
       guarded_ = true;
     }
-    const double allowed = shaper_.stopping_speed(margin);
-    const double approach = v_cmd.dot(in);
+    const S allowed = shaper_.stopping_speed(margin);
+    const S approach = v_cmd.dot(in);
     if (approach > allowed) {
       v_cmd -= (approach - allowed) * in;
       guarded_ = true;
@@ -516,24 +544,35 @@ class DynamicApf {
 
   /// The ground's clearance for the shaped reference, once it has climbed above it.
   void floor_shaped() noexcept {
-    Eigen::Vector3d p = shaper_.state().p;
-    if (detail::keep_above_ground(p, goal_, p_.ground_clearance_m, shaped_floor_armed_)) {
+    Vector3 p = shaper_.state().p;
+    if (detail::keep_above_ground<S>(p, goal_, ground_clearance_m_, shaped_floor_armed_)) {
       shaper_.set_position(p);
-      shaper_.stop_along(Eigen::Vector3d::UnitZ());  // NED: down
+      shaper_.stop_along(Vector3::UnitZ());  // NED: down
       guarded_ = true;
     }
   }
 
-  DynamicApfParams p_;
-  ForceFilter filter_;
-  StuckMonitor stuck_;
-  ReferenceShaper shaper_;
-  ShapedReference cycle_start_{};
-  Eigen::Vector3d cycle_snap_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d apf_p_ = Eigen::Vector3d::Zero();  ///< the APF's kinematic point
-  Eigen::Vector3d apf_v_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
-  DesiredState out_{};
+  ApfLawT<S> law_;  ///< DynamicApfParams::apf rounded once to S
+  ForceFilterT<S> filter_;
+  StuckMonitorT<S> stuck_;
+  ReferenceShaperT<S> shaper_;
+  S goal_tolerance_m_;
+  S max_speed_mps_;
+  S max_time_s_;
+  S reference_clearance_m_;
+  S ground_clearance_m_;
+  S max_lead_m_;
+  std::size_t max_iterations_;
+  bool has_ground_;
+  bool has_lead_bound_;
+  bool has_reference_clearance_;
+  bool hold_when_stuck_;
+  ShapedReferenceT<S> cycle_start_{};
+  Vector3 cycle_snap_ = Vector3::Zero();
+  Vector3 apf_p_ = Vector3::Zero();  ///< the APF's kinematic point
+  Vector3 apf_v_ = Vector3::Zero();
+  Vector3 goal_ = Vector3::Zero();
+  State out_{};
   std::size_t iterations_ = 0;
   bool floor_armed_ = false;         ///< the APF point has climbed above the ground's clearance
   bool shaped_floor_armed_ = false;  ///< the shaped reference has (it trails the APF point)
@@ -541,5 +580,7 @@ class DynamicApf {
   bool guarded_ = false;
   long long guard_cycles_ = 0;
 };
+using DynamicApf = DynamicApfT<double>;
+using DynamicApfF = DynamicApfT<float>;
 
 }  // namespace geoflight::planning
