@@ -38,7 +38,9 @@ foreach(h IN LISTS core_headers)
 endforeach()
 # The single-precision instantiations of the core (tests/core/float_instantiation_*.cpp) are
 # held to the same flags: a double constant in a float cycle is a -Wdouble-promotion error.
-file(GLOB float_instantiations CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/float_instantiation_*.cpp)
+# The double ones (double_instantiation_*.cpp) check the no-throw build of the default scalar.
+file(GLOB float_instantiations CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/float_instantiation_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/double_instantiation_*.cpp)
 add_library(core_headers_no_exceptions OBJECT ${core_header_sources} ${float_instantiations})
 target_link_libraries(core_headers_no_exceptions PRIVATE geoflight::core)
 target_compile_options(core_headers_no_exceptions PRIVATE ${core_header_flags} -O0)
