@@ -4,6 +4,7 @@
 // no-throw paths exist there (create(), the Unchecked constructors), so a member that throws
 // outside `#if GEOFLIGHT_HAS_EXCEPTIONS` fails the build. The float instantiations are in
 // float_instantiation_*.cpp.
+#include "instantiation_source.hpp"
 #include "geoflight/control/desired_attitude.hpp"
 #include "geoflight/control/geometric_controller.hpp"
 #include "geoflight/estimation/mass_estimator.hpp"
@@ -25,12 +26,7 @@
 #include "geoflight/trajectory/min_jerk.hpp"
 
 namespace geoflight {
-namespace {
-struct OneObstacleSource {
-  planning::ObstacleInfluence obstacle;
-  void operator()(const Eigen::Vector3d&, planning::RepulsionAccumulator& acc) const noexcept { acc.add(obstacle); }
-};
-}  // namespace
+using OneObstacleSource = test::OneObstacleSourceT<double>;
 
 template class control::GeometricControllerT<double>;
 template struct control::ControllerOutputT<double>;

@@ -4,6 +4,7 @@
 // dynamic APF) is instantiated, so a double constant or a double function call in their
 // per-cycle code fails the build. Member templates on a source are instantiated through a
 // float source of the shape a float geometry source has.
+#include "instantiation_source.hpp"
 #include "geoflight/planning/apf_planner.hpp"
 #include "geoflight/planning/force_filter.hpp"
 #include "geoflight/planning/local_minimum.hpp"
@@ -11,12 +12,7 @@
 #include "geoflight/planning/stuck_monitor.hpp"
 
 namespace geoflight {
-namespace {
-struct OneObstacleSourceF {
-  planning::ObstacleInfluenceF obstacle;
-  void operator()(const Eigen::Vector3f&, planning::RepulsionAccumulatorF& acc) const noexcept { acc.add(obstacle); }
-};
-}  // namespace
+using OneObstacleSourceF = test::OneObstacleSourceT<float>;
 
 template struct planning::AlphaLawT<float>;
 template class planning::ForceFilterT<float>;

@@ -2,17 +2,12 @@
 // (core_headers_no_exceptions in tests/CMakeLists.txt): every single-precision template of the
 // APF force laws and of the minimum-jerk evaluation is instantiated, so a double constant or a
 // double function call in their per-call code fails the build.
+#include "instantiation_source.hpp"
 #include "geoflight/planning/apf.hpp"
 #include "geoflight/trajectory/min_jerk.hpp"
 
 namespace geoflight {
-namespace {
-// A source of the shape a float geometry source has, for total_force's instantiation.
-struct OneObstacleSourceF {
-  planning::ObstacleInfluenceF obstacle;
-  void operator()(const Eigen::Vector3f&, planning::RepulsionAccumulatorF& acc) const noexcept { acc.add(obstacle); }
-};
-}  // namespace
+using OneObstacleSourceF = test::OneObstacleSourceT<float>;  // for total_force's instantiation
 
 template struct planning::AttractiveLawT<float>;
 template struct planning::RepulsiveLawT<float>;
