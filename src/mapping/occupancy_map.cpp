@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "log_odds_bricks.hpp"
+
 namespace geoflight::mapping {
 
 namespace {
@@ -33,76 +35,64 @@ void validate(const OccupancyMapParams& p) {
     fail("need 0 < clamp_min < occupancy_threshold < clamp_max < 1");
 }
 
-// Open-addressing set of packed octree keys, cleared in O(1) by a generation stamp, so a
-// scan's deduplication allocates nothing once the table has grown to the scan's size
-// (octomap's KeySet allocates a node per insert).
-class FlatKeySet {
- public:
-  void clear() noexcept {
-    keys_.clear();
-    if (++stamp_ == 0) {  // wrapped: forget every slot explicitly
-      std::fill(slot_stamp_.begin(), slot_stamp_.end(), 0u);
-      stamp_ = 1;
-    }
-  }
-  bool insert(std::uint64_t k) {
-    if (2 * (keys_.size() + 1) > slots_.size()) grow();
-    std::size_t i = slot(k);
-    while (slot_stamp_[i] == stamp_) {
-      if (slots_[i] == k) return false;
-      i = (i + 1) & mask_;
-    }
-    slot_stamp_[i] = stamp_;
-    slots_[i] = k;
-    keys_.push_back(k);
-    return true;
-  }
-  bool contains(std::uint64_t k) const noexcept {
-    if (slots_.empty()) return false;
-    std::size_t i = slot(k);
-    while (slot_stamp_[i] == stamp_) {
-      if (slots_[i] == k) return true;
-      i = (i + 1) & mask_;
-    }
-    return false;
-  }
-  const std::vector<std::uint64_t>& keys() const noexcept { return keys_; }  // insertion order
-
- private:
-  std::size_t slot(std::uint64_t k) const noexcept {
-    return static_cast<std::size_t>((k * 0x9E3779B97F4A7C15ull) >> 20) & mask_;
-  }
-  void grow() {
-    const std::size_t n = std::max<std::size_t>(1024, 2 * slots_.size());
-    const std::vector<std::uint64_t> old = keys_;
-    slots_.assign(n, 0);
-    slot_stamp_.assign(n, 0u);
-    mask_ = n - 1;
-    stamp_ = 1;
-    keys_.clear();
-    keys_.reserve(n / 2);
-    for (std::uint64_t k : old) insert(k);
-  }
-  std::vector<std::uint64_t> slots_;
-  std::vector<std::uint32_t> slot_stamp_;
-  std::vector<std::uint64_t> keys_;
-  std::size_t mask_ = 0;
-  std::uint32_t stamp_ = 1;
-};
-
-std::uint64_t pack(const octomap::OcTreeKey& k) noexcept {
-  return std::uint64_t{k[0]} | (std::uint64_t{k[1]} << 16) | (std::uint64_t{k[2]} << 32);
-}
-octomap::OcTreeKey unpack(std::uint64_t k) noexcept {
-  return octomap::OcTreeKey(static_cast<octomap::key_type>(k & 0xFFFF), static_cast<octomap::key_type>((k >> 16) & 0xFFFF),
-                            static_cast<octomap::key_type>((k >> 32) & 0xFFFF));
-}
-
 octomap::point3d to_point3d(const Eigen::Vector3d& v) noexcept {
   return octomap::point3d(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
 }
 
 constexpr int kDepth = 16;                    // octomap's fixed tree depth
+
+// The voxel's position in a depth-first walk of the octree: at depth d the child index is
+// bit (15 - d) of x, y and z as bits 0, 1 and 2 (octomap's computeChildIdx), so sorting by
+// this code orders voxels as the tree nests them.
+std::uint64_t morton(const octomap::OcTreeKey& k) noexcept {
+  auto spread = [](std::uint64_t v) {  // bit i -> bit 3i, for 16 bits
+    v = (v | (v << 16)) & 0x0000FF0000FFull;
+    v = (v | (v << 8)) & 0x00F00F00F00Full;
+    v = (v | (v << 4)) & 0x0C30C30C30C3ull;
+    v = (v | (v << 2)) & 0x249249249249ull;
+    return v;
+  };
+  return spread(k[0]) | (spread(k[1]) << 1) | (spread(k[2]) << 2);
+}
+
+// One voxel whose log-odds a scan changes.
+struct VoxelChange {
+  std::uint64_t order;  // morton(key)
+  octomap::OcTreeKey key;
+  float log_odds;
+};
+
+// Writes sorted changes [first, last) under `node` at `depth` the way octomap's non-lazy
+// updateNode writes them one by one (creating children, expanding pruned nodes, pruning and
+// taking the maximum of the children on the way back up), visiting each inner node once.
+// The leaves end with the same values and the tree with the same shape as after the
+// sequence of single updates: each voxel changes once, and pruning only depends on the
+// final values under a node.
+void write_changes(octomap::OcTree& tree, octomap::OcTreeNode* node, bool just_created, int depth,
+                   const VoxelChange* first, const VoxelChange* last) {
+  if (depth == kDepth) {
+    node->setLogOdds(first->log_odds);
+    return;
+  }
+  const int shift = 3 * (kDepth - 1 - depth);
+  while (first != last) {
+    const unsigned pos = static_cast<unsigned>((first->order >> shift) & 7u);
+    const VoxelChange* end = first;
+    while (end != last && ((end->order >> shift) & 7u) == pos) ++end;
+    bool created = false;
+    if (!tree.nodeChildExists(node, pos)) {
+      if (!tree.nodeHasChildren(node) && !just_created) {
+        tree.expandNode(node);  // a pruned block: its eight children take its value
+      } else {
+        tree.createNodeChild(node, pos);
+        created = true;
+      }
+    }
+    write_changes(tree, tree.getNodeChild(node, pos), created, depth + 1, first, end);
+    first = end;
+  }
+  if (!tree.pruneNode(node)) node->updateOccupancyChildren();
+}
 constexpr std::int64_t kCenterKey = 1 << 15;  // key of the voxel whose lower corner is 0
 
 // Depth-first walk over the occupied voxels whose cube meets the ball (q, radius). Inner
@@ -192,8 +182,11 @@ void walk_occupied(const octomap::OcTree& tree, const Eigen::Vector3d& q, double
 struct OccupancyMap::Impl {
   OccupancyMapParams params;
   std::shared_ptr<octomap::OcTree> tree;  // shared with fcl::OcTree
-  FlatKeySet hits, frees;
+  detail::LogOddsBricks cells;     // every known voxel's log-odds, as in the tree
+  std::vector<VoxelChange> changes;  // this scan's
   octomap::KeyRay ray;
+  std::uint32_t visit = 0;           // this scan's, in `cells`
+  float hit_log = 0.f, miss_log = 0.f, clamp_min_log = 0.f, clamp_max_log = 0.f;
   std::size_t scans = 0;     // lidar scans: the clearing schedule counts these
   std::size_t revision = 0;  // every change, for caches of the map's contents
 
@@ -203,11 +196,40 @@ struct OccupancyMap::Impl {
     tree->setClampingThresMin(params.clamp_min);
     tree->setClampingThresMax(params.clamp_max);
     tree->setOccupancyThres(params.occupancy_threshold);
+    hit_log = tree->getProbHitLog();
+    miss_log = tree->getProbMissLog();
+    clamp_min_log = tree->getClampingThresMinLog();
+    clamp_max_log = tree->getClampingThresMaxLog();
+  }
+
+  // One update of voxel k by this scan, once per scan: the first visit wins (hits are
+  // visited before the clearing rays, so a voxel hit in a scan is never cleared by it).
+  // octomap's arithmetic (OccupancyOcTreeBase::updateNodeLogOdds) in float: add, then clamp.
+  void visit_voxel(const octomap::OcTreeKey& k, bool hit) {
+    detail::VoxelCell& c = cells.cell(k[0], k[1], k[2]);
+    if (c.visit == visit) return;
+    c.visit = visit;
+    const float old = std::isnan(c.log_odds) ? 0.f : c.log_odds;  // a new node starts at 0
+    float v = old + (hit ? hit_log : miss_log);
+    if (v < clamp_min_log) v = clamp_min_log;
+    if (v > clamp_max_log) v = clamp_max_log;
+    if (v == c.log_odds) return;  // at its clamp: octomap's early abort, nothing changes
+    c.log_odds = v;
+    changes.push_back(VoxelChange{morton(k), k, v});
+  }
+
+  // Writes this scan's changes into the octree in one depth-first pass.
+  void write_changes_to_tree() {
+    if (changes.empty()) return;
+    std::sort(changes.begin(), changes.end(),
+              [](const VoxelChange& a, const VoxelChange& b) { return a.order < b.order; });
+    if (!tree->getRoot()) tree->setNodeValue(changes.front().key, changes.front().log_odds, false);  // creates the root
+    write_changes(*tree, tree->getRoot(), false, 0, changes.data(), changes.data() + changes.size());
   }
 
   void add_ray(const Eigen::Vector3d& o, const Eigen::Vector3d& end) {
     if (!tree->computeRayKeys(to_point3d(o), to_point3d(end), ray)) return;  // leaves the map
-    for (const auto& k : ray) frees.insert(pack(k));
+    for (const auto& k : ray) visit_voxel(k, false);
   }
 };
 
@@ -223,11 +245,13 @@ OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
 OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 
 const OccupancyMapParams& OccupancyMap::params() const noexcept { return impl_->params; }
+const octomap::OcTree& OccupancyMap::octree() const noexcept { return *impl_->tree; }
 std::size_t OccupancyMap::scans_inserted() const noexcept { return impl_->scans; }
 std::size_t OccupancyMap::revision() const noexcept { return impl_->revision; }
 
 void OccupancyMap::clear() noexcept {
   impl_->tree->clear();
+  impl_->cells.clear();
   impl_->scans = 0;
   ++impl_->revision;
 }
@@ -250,31 +274,34 @@ void OccupancyMap::integrate(const sensors::Scan& scan, bool clearing, bool clea
   ++m.revision;
   const Eigen::Vector3d& o = scan.origin_world_m;
   if (!o.allFinite()) return;
-  m.hits.clear();
-  m.frees.clear();
+  m.visit = m.cells.begin_visit();
+  m.changes.clear();
   const std::size_t n = std::min({scan.is_return.size(), scan.range_m.size(), scan.point_world_m.size(),
                                   scan.direction_world.size()});
+  // Hits first: a voxel hit in this scan is never cleared by it (as octomap does).
   octomap::OcTreeKey key;
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d& d = scan.direction_world[i];
-    if (!scan.is_return[i]) {
-      if (clear_no_returns && d.allFinite()) m.add_ray(o, o + p.clear_range_m * d);
-      continue;
-    }
-    const double r = scan.range_m[i];
+    if (!scan.is_return[i]) continue;
     const Eigen::Vector3d& pt = scan.point_world_m[i];
-    if (!std::isfinite(r) || !pt.allFinite()) continue;
+    if (!std::isfinite(scan.range_m[i]) || !pt.allFinite()) continue;
     const bool ground = p.reject_ground && pt.z() > -p.ground_clearance_m;
-    if (!ground && r <= p.insert_max_range_m && m.tree->coordToKeyChecked(to_point3d(pt), key)) m.hits.insert(pack(key));
-    if (clearing) {
+    if (!ground && scan.range_m[i] <= p.insert_max_range_m && m.tree->coordToKeyChecked(to_point3d(pt), key))
+      m.visit_voxel(key, true);
+  }
+  if (clearing) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d& d = scan.direction_world[i];
+      if (!scan.is_return[i]) {
+        if (clear_no_returns && d.allFinite()) m.add_ray(o, o + p.clear_range_m * d);
+        continue;
+      }
+      const double r = scan.range_m[i];
+      if (!std::isfinite(r) || !scan.point_world_m[i].allFinite()) continue;
       const double t = std::min(p.clear_range_m, r - p.clear_stop_short_m);
       if (t > 0.0) m.add_ray(o, o + t * d);
     }
   }
-  // Free first, then occupied, and never free what this scan hit (as octomap does).
-  for (std::uint64_t k : m.frees.keys())
-    if (!m.hits.contains(k)) m.tree->updateNode(unpack(k), false, false);
-  for (std::uint64_t k : m.hits.keys()) m.tree->updateNode(unpack(k), true, false);
+  m.write_changes_to_tree();
 }
 
 std::size_t OccupancyMap::occupied_within(const Eigen::Vector3d& q, double radius_m,

@@ -10,7 +10,11 @@
 //    up to clear_range_m from the sensor (stopping clear_stop_short_m before a hit so that
 //    rays grazing a surface do not erode it); no-return beams add no points, and are
 //    optionally cleared up to clear_range_m too;
-//  - a voxel hit in a scan is never cleared by the same scan.
+//  - a voxel hit in a scan is never cleared by the same scan;
+//  - each voxel changes at most once a scan, and only voxels whose log-odds change are
+//    written to the octree, in one depth-first pass (a brick copy of the log-odds says
+//    which: log_odds_bricks.hpp). The tree ends exactly as octomap's own non-lazy
+//    updateNode() of each voxel in turn leaves it (test_map.cpp compares them leaf by leaf).
 // Ground: the true world contains the ground plane, which a tilted planar lidar hits. Hits
 // with z > -ground_clearance_m (NED: within ground_clearance_m of the plane z = 0, or below
 // it) are ground, not obstacles: they are never marked occupied (the beam is still used
@@ -23,6 +27,10 @@
 #include <vector>
 
 #include "geoflight/sensors/lidar.hpp"
+
+namespace octomap {
+class OcTree;
+}
 
 namespace geoflight::mapping {
 
@@ -111,6 +119,8 @@ class OccupancyMap {
   Eigen::Vector3d voxel_center(const Eigen::Vector3d& p) const noexcept;
 
   const OccupancyMapParams& params() const noexcept;
+  /// The OctoMap itself (e.g. to save it with writeBinary); the map alone writes to it.
+  const octomap::OcTree& octree() const noexcept;
   std::size_t scans_inserted() const noexcept;
   /// Changes with every insert and clear: a cache of the map's contents is valid while it is.
   std::size_t revision() const noexcept;

@@ -1,0 +1,117 @@
+#pragma once
+// A copy of every mapped voxel's log-odds, next to the octree, in bricks of 8x8x8 voxels.
+//
+// Why: a scan visits ~50 000 voxels along its clearing rays, most of them already clamped
+// free. Asking the octree whether a voxel would change costs a 16-level descent; asking a
+// brick costs an index (consecutive ray steps stay in one brick). The map writes to the
+// octree only the voxels whose value changes (occupancy_map.cpp), so the copy is exact:
+// every voxel it holds has the octree's value, and every voxel it lacks is unknown there.
+//
+// Each voxel also keeps the number of the last scan that visited it, so a scan updates a
+// voxel at most once without a per-scan set of keys.
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace geoflight::mapping::detail {
+
+struct VoxelCell {
+  float log_odds = std::numeric_limits<float>::quiet_NaN();  ///< NaN: unknown
+  std::uint32_t visit = 0;  ///< the last visit number (LogOddsBricks::begin_visit) that touched it
+};
+
+class LogOddsBricks {
+ public:
+  static constexpr int kBrickBits = 3;  // 8 voxels a side
+  static constexpr int kBrickVoxels = 1 << (3 * kBrickBits);
+
+  /// Starts a visit (a scan): cells touched from now on report visited() until the next one.
+  std::uint32_t begin_visit() noexcept { return ++visit_; }
+
+  /// The cell of voxel key (x, y, z) (octomap keys, 16 bits each), created unknown if absent.
+  VoxelCell& cell(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
+    const std::uint64_t b = brick_key(x >> kBrickBits, y >> kBrickBits, z >> kBrickBits);
+    if (b != last_key_ || !last_) last_ = &brick(b);
+    constexpr std::uint32_t m = (1u << kBrickBits) - 1u;
+    return last_->cells[(x & m) | ((y & m) << kBrickBits) | ((z & m) << (2 * kBrickBits))];
+  }
+
+  /// The voxel's log-odds, NaN if unknown; does not create anything.
+  float value(std::uint32_t x, std::uint32_t y, std::uint32_t z) const noexcept {
+    const std::int64_t i = find(brick_key(x >> kBrickBits, y >> kBrickBits, z >> kBrickBits));
+    if (i < 0) return std::numeric_limits<float>::quiet_NaN();
+    constexpr std::uint32_t m = (1u << kBrickBits) - 1u;
+    return bricks_[static_cast<std::size_t>(i)]->cells[(x & m) | ((y & m) << kBrickBits) | ((z & m) << (2 * kBrickBits))]
+        .log_odds;
+  }
+
+  std::uint32_t visit() const noexcept { return visit_; }
+  std::size_t bricks() const noexcept { return bricks_.size(); }
+  std::size_t bytes() const noexcept { return bricks_.size() * sizeof(Brick) + slots_.size() * sizeof(Slot); }
+
+  void clear() noexcept {
+    bricks_.clear();
+    slots_.clear();
+    mask_ = 0;
+    last_ = nullptr;
+    last_key_ = ~std::uint64_t{0};
+  }
+
+ private:
+  struct Brick {
+    VoxelCell cells[kBrickVoxels];
+  };
+  struct Slot {
+    std::uint64_t key = kEmpty;
+    std::uint32_t index = 0;
+  };
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+
+  static std::uint64_t brick_key(std::uint32_t bx, std::uint32_t by, std::uint32_t bz) noexcept {
+    return std::uint64_t{bx} | (std::uint64_t{by} << 16) | (std::uint64_t{bz} << 32);
+  }
+  std::size_t slot_of(std::uint64_t k) const noexcept {
+    return static_cast<std::size_t>((k * 0x9E3779B97F4A7C15ull) >> 24) & mask_;
+  }
+  std::int64_t find(std::uint64_t k) const noexcept {
+    if (slots_.empty()) return -1;
+    for (std::size_t i = slot_of(k);; i = (i + 1) & mask_) {
+      if (slots_[i].key == k) return slots_[i].index;
+      if (slots_[i].key == kEmpty) return -1;
+    }
+  }
+  Brick& brick(std::uint64_t k) {
+    last_key_ = k;
+    const std::int64_t found = find(k);
+    if (found >= 0) return *bricks_[static_cast<std::size_t>(found)];
+    if (2 * (bricks_.size() + 1) > slots_.size()) grow();
+    std::size_t i = slot_of(k);
+    while (slots_[i].key != kEmpty) i = (i + 1) & mask_;
+    slots_[i] = Slot{k, static_cast<std::uint32_t>(bricks_.size())};
+    bricks_.push_back(std::make_unique<Brick>());
+    return *bricks_.back();
+  }
+  void grow() {
+    const std::vector<Slot> old = slots_;
+    slots_.assign(std::max<std::size_t>(256, 2 * old.size()), Slot{});
+    mask_ = slots_.size() - 1;
+    for (const Slot& s : old) {
+      if (s.key == kEmpty) continue;
+      std::size_t i = slot_of(s.key);
+      while (slots_[i].key != kEmpty) i = (i + 1) & mask_;
+      slots_[i] = s;
+    }
+  }
+
+  std::vector<std::unique_ptr<Brick>> bricks_;  // stable addresses: last_ survives growth
+  std::vector<Slot> slots_;
+  std::size_t mask_ = 0;
+  Brick* last_ = nullptr;
+  std::uint64_t last_key_ = kEmpty;
+  std::uint32_t visit_ = 0;
+};
+
+}  // namespace geoflight::mapping::detail
