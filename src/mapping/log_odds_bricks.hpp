@@ -7,10 +7,12 @@
 // octree only the voxels whose value changes (occupancy_map.cpp), so the copy is exact:
 // every voxel it holds has the octree's value, and every voxel it lacks is unknown there.
 //
-// Each voxel also keeps the number of the last scan that visited it, so a scan updates a
-// voxel at most once without a per-scan set of keys.
+// Each brick also keeps a bit per voxel saying whether this scan already visited it, so a
+// scan updates a voxel at most once without a per-scan set of keys.
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -18,25 +20,32 @@
 
 namespace geoflight::mapping::detail {
 
-struct VoxelCell {
-  float log_odds = std::numeric_limits<float>::quiet_NaN();  ///< NaN: unknown
-  std::uint32_t visit = 0;  ///< the last visit number (LogOddsBricks::begin_visit) that touched it
-};
-
 class LogOddsBricks {
  public:
   static constexpr int kBrickBits = 3;  // 8 voxels a side
   static constexpr int kBrickVoxels = 1 << (3 * kBrickBits);
 
-  /// Starts a visit (a scan): cells touched from now on report visited() until the next one.
-  std::uint32_t begin_visit() noexcept { return ++visit_; }
+  /// Starts a visit (a scan): from now on each voxel's first_visit() is true once.
+  void begin_visit() noexcept { ++visit_; }
 
-  /// The cell of voxel key (x, y, z) (octomap keys, 16 bits each), created unknown if absent.
-  VoxelCell& cell(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
+  /// Marks voxel key (x, y, z) (octomap keys, 16 bits each) visited in this visit and points
+  /// `log_odds` at its value (NaN: unknown; created so if absent). True on its first visit.
+  bool first_visit(std::uint32_t x, std::uint32_t y, std::uint32_t z, float*& log_odds) {
     const std::uint64_t b = brick_key(x >> kBrickBits, y >> kBrickBits, z >> kBrickBits);
-    if (b != last_key_ || !last_) last_ = &brick(b);
+    if (b != last_key_ || last_ < 0) last_ = brick(b);
+    const std::size_t i = static_cast<std::size_t>(last_);
     constexpr std::uint32_t m = (1u << kBrickBits) - 1u;
-    return last_->cells[(x & m) | ((y & m) << kBrickBits) | ((z & m) << (2 * kBrickBits))];
+    const std::uint32_t c = (x & m) | ((y & m) << kBrickBits) | ((z & m) << (2 * kBrickBits));
+    Marks& marks = marks_[i];
+    if (marks.visit != visit_) {  // the first voxel of this brick this visit: forget the last one's
+      marks.visit = visit_;
+      for (std::uint64_t& w : marks.bits) w = 0;
+    }
+    const std::uint64_t bit = std::uint64_t{1} << (c & 63u);
+    if (marks.bits[c >> 6] & bit) return false;
+    marks.bits[c >> 6] |= bit;
+    log_odds = &bricks_[i]->log_odds[c];
+    return true;
   }
 
   /// The voxel's log-odds, NaN if unknown; does not create anything.
@@ -44,25 +53,33 @@ class LogOddsBricks {
     const std::int64_t i = find(brick_key(x >> kBrickBits, y >> kBrickBits, z >> kBrickBits));
     if (i < 0) return std::numeric_limits<float>::quiet_NaN();
     constexpr std::uint32_t m = (1u << kBrickBits) - 1u;
-    return bricks_[static_cast<std::size_t>(i)]->cells[(x & m) | ((y & m) << kBrickBits) | ((z & m) << (2 * kBrickBits))]
-        .log_odds;
+    return bricks_[static_cast<std::size_t>(i)]->log_odds[(x & m) | ((y & m) << kBrickBits) | ((z & m) << (2 * kBrickBits))];
   }
 
-  std::uint32_t visit() const noexcept { return visit_; }
   std::size_t bricks() const noexcept { return bricks_.size(); }
-  std::size_t bytes() const noexcept { return bricks_.size() * sizeof(Brick) + slots_.size() * sizeof(Slot); }
+  std::size_t bytes() const noexcept {
+    return bricks_.size() * (sizeof(Brick) + sizeof(Marks)) + slots_.size() * sizeof(Slot);
+  }
 
   void clear() noexcept {
     bricks_.clear();
+    marks_.clear();
     slots_.clear();
     mask_ = 0;
-    last_ = nullptr;
-    last_key_ = ~std::uint64_t{0};
+    last_ = -1;
+    last_key_ = kEmpty;
   }
 
  private:
   struct Brick {
-    VoxelCell cells[kBrickVoxels];
+    Brick() { std::fill(std::begin(log_odds), std::end(log_odds), std::numeric_limits<float>::quiet_NaN()); }
+    float log_odds[kBrickVoxels];
+  };
+  // Which voxels of a brick this visit touched: 64 bytes a brick, kept apart from the
+  // values so that a scan's marks stay in the first-level cache.
+  struct Marks {
+    std::uint64_t bits[kBrickVoxels / 64] = {};
+    std::uint32_t visit = 0;
   };
   struct Slot {
     std::uint64_t key = kEmpty;
@@ -83,16 +100,17 @@ class LogOddsBricks {
       if (slots_[i].key == kEmpty) return -1;
     }
   }
-  Brick& brick(std::uint64_t k) {
+  std::int64_t brick(std::uint64_t k) {
     last_key_ = k;
     const std::int64_t found = find(k);
-    if (found >= 0) return *bricks_[static_cast<std::size_t>(found)];
+    if (found >= 0) return found;
     if (2 * (bricks_.size() + 1) > slots_.size()) grow();
     std::size_t i = slot_of(k);
     while (slots_[i].key != kEmpty) i = (i + 1) & mask_;
     slots_[i] = Slot{k, static_cast<std::uint32_t>(bricks_.size())};
     bricks_.push_back(std::make_unique<Brick>());
-    return *bricks_.back();
+    marks_.emplace_back();
+    return static_cast<std::int64_t>(bricks_.size() - 1);
   }
   void grow() {
     const std::vector<Slot> old = slots_;
@@ -106,12 +124,13 @@ class LogOddsBricks {
     }
   }
 
-  std::vector<std::unique_ptr<Brick>> bricks_;  // stable addresses: last_ survives growth
+  std::vector<std::unique_ptr<Brick>> bricks_;  // stable addresses for the values handed out
+  std::vector<Marks> marks_;                    // per brick, contiguous
   std::vector<Slot> slots_;
   std::size_t mask_ = 0;
-  Brick* last_ = nullptr;
+  std::int64_t last_ = -1;
   std::uint64_t last_key_ = kEmpty;
-  std::uint32_t visit_ = 0;
+  std::uint32_t visit_ = 0;  // wraps after 4e9 scans (three years at 40 Hz): harmless, marks reset on mismatch
 };
 
 }  // namespace geoflight::mapping::detail

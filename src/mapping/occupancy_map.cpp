@@ -40,6 +40,7 @@ octomap::point3d to_point3d(const Eigen::Vector3d& v) noexcept {
 }
 
 constexpr int kDepth = 16;                    // octomap's fixed tree depth
+constexpr std::int64_t kCenterKey = 1 << 15;  // key of the voxel whose lower corner is 0
 
 // The voxel's position in a depth-first walk of the octree: at depth d the child index is
 // bit (15 - d) of x, y and z as bits 0, 1 and 2 (octomap's computeChildIdx), so sorting by
@@ -53,6 +54,52 @@ std::uint64_t morton(const octomap::OcTreeKey& k) noexcept {
     return v;
   };
   return spread(k[0]) | (spread(k[1]) << 1) | (spread(k[2]) << 2);
+}
+
+// The voxels a clearing ray crosses, the origin's included and the end point's excluded:
+// the 3D DDA of Amanatides and Woo in exactly octomap's arithmetic (OcTreeBaseImpl::
+// computeRayKeys: float end points and direction, double crossings), so that the map clears
+// the voxels octomap would (test_map_octree.cpp compares the trees), without filling a KeyRay.
+// Nothing is visited if an end leaves the map or both lie in one voxel.
+template <class Visit>
+void trace_ray(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::point3d& end, Visit&& visit) {
+  octomap::OcTreeKey key, key_end;
+  if (!tree.coordToKeyChecked(origin, key) || !tree.coordToKeyChecked(end, key_end) || key == key_end) return;
+  visit(key);
+  octomap::point3d direction = end - origin;
+  const float length = static_cast<float>(direction.norm());
+  direction /= length;
+  const double res = tree.getResolution();
+  int step[3];
+  double t_max[3], t_delta[3];
+  for (int i = 0; i < 3; ++i) {
+    step[i] = direction(i) > 0.0 ? 1 : (direction(i) < 0.0 ? -1 : 0);
+    if (step[i] != 0) {
+      double border = tree.keyToCoord(key[i]);  // the voxel's face the ray leaves through
+      border += static_cast<float>(step[i] * res * 0.5);
+      t_max[i] = (border - origin(i)) / direction(i);
+      t_delta[i] = res / std::fabs(direction(i));
+    } else {
+      t_max[i] = t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  for (;;) {
+    const int dim = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    key[dim] = static_cast<octomap::key_type>(key[dim] + step[dim]);
+    t_max[dim] += t_delta[dim];
+    if (key == key_end) return;
+    // Past the end without meeting its voxel (rounding): stop, as octomap does.
+    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) return;
+    visit(key);
+  }
+}
+
+// A voxel's centre from its key, as the occupied walk computes it.
+Eigen::Vector3d key_center(const octomap::OcTreeKey& k, double res) noexcept {
+  return Eigen::Vector3d(static_cast<double>(std::int64_t{k[0]} - kCenterKey) + 0.5,
+                         static_cast<double>(std::int64_t{k[1]} - kCenterKey) + 0.5,
+                         static_cast<double>(std::int64_t{k[2]} - kCenterKey) + 0.5) *
+         res;
 }
 
 // One voxel whose log-odds a scan changes.
@@ -93,7 +140,6 @@ void write_changes(octomap::OcTree& tree, octomap::OcTreeNode* node, bool just_c
   }
   if (!tree.pruneNode(node)) node->updateOccupancyChildren();
 }
-constexpr std::int64_t kCenterKey = 1 << 15;  // key of the voxel whose lower corner is 0
 
 // Depth-first walk over the occupied voxels whose cube meets the ball (q, radius). Inner
 // node occupancy is the maximum of the children's (the map updates with lazy_eval off),
@@ -128,26 +174,7 @@ class OccupiedWalker {
     if (!tree_.isNodeOccupied(node)) return;
     if (box_distance2(bx, by, bz, size) > radius_ * radius_) return;
     if (!tree_.nodeHasChildren(node)) {
-      if (size == 1) {
-        visit_(center(bx, by, bz));
-        return;
-      }
-      // A pruned block of identical occupied voxels: visit those near the ball only.
-      std::int64_t lo[3], hi[3];
-      const std::int64_t b[3] = {bx, by, bz};
-      const bool bounded = radius_ < 1e6;  // an unbounded walk (counting) takes the whole block
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = b[k];
-        hi[k] = b[k] + size - 1;
-        if (bounded) {
-          lo[k] = std::max(lo[k], static_cast<std::int64_t>(std::floor((q_[k] - radius_) / res_)) + kCenterKey);
-          hi[k] = std::min(hi[k], static_cast<std::int64_t>(std::floor((q_[k] + radius_) / res_)) + kCenterKey);
-        }
-      }
-      for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
-        for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
-          for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
-            if (!bounded || box_distance2(x, y, z, 1) <= radius_ * radius_) visit_(center(x, y, z));
+      block(bx, by, bz, size);
       return;
     }
     const std::int64_t half = size / 2;
@@ -157,6 +184,20 @@ class OccupiedWalker {
       recurse(tree_.getNodeChild(node, i), bx + ((i & 1u) ? half : 0), by + ((i & 2u) ? half : 0),
               bz + ((i & 4u) ? half : 0), half);
     }
+  }
+
+  // A leaf of `size` voxels a side, all occupied (a pruned block when size > 1): its voxels
+  // near the ball, in the order the unpruned tree would give them, so that a walk's order
+  // does not depend on pruning (OnlineApfSource patches a walk by that order).
+  void block(std::int64_t bx, std::int64_t by, std::int64_t bz, std::int64_t size) {
+    if (box_distance2(bx, by, bz, size) > radius_ * radius_) return;
+    if (size == 1) {
+      visit_(center(bx, by, bz));
+      return;
+    }
+    const std::int64_t half = size / 2;
+    for (unsigned i = 0; i < 8; ++i)
+      block(bx + ((i & 1u) ? half : 0), by + ((i & 2u) ? half : 0), bz + ((i & 4u) ? half : 0), half);
   }
 
   Eigen::Vector3d center(std::int64_t x, std::int64_t y, std::int64_t z) const {
@@ -184,9 +225,11 @@ struct OccupancyMap::Impl {
   std::shared_ptr<octomap::OcTree> tree;  // shared with fcl::OcTree
   detail::LogOddsBricks cells;     // every known voxel's log-odds, as in the tree
   std::vector<VoxelChange> changes;  // this scan's
-  octomap::KeyRay ray;
-  std::uint32_t visit = 0;           // this scan's, in `cells`
-  float hit_log = 0.f, miss_log = 0.f, clamp_min_log = 0.f, clamp_max_log = 0.f;
+  float hit_log = 0.f, miss_log = 0.f, clamp_min_log = 0.f, clamp_max_log = 0.f, occupied_log = 0.f;
+  // The last kRememberedChanges changes of the occupied set, a ring indexed by change number.
+  static constexpr std::size_t kRememberedChanges = std::size_t{1} << 16;
+  std::vector<OccupancyChange> occupancy_log = std::vector<OccupancyChange>(kRememberedChanges);
+  std::size_t occupancy_changes = 0;
   std::size_t scans = 0;     // lidar scans: the clearing schedule counts these
   std::size_t revision = 0;  // every change, for caches of the map's contents
 
@@ -200,22 +243,32 @@ struct OccupancyMap::Impl {
     miss_log = tree->getProbMissLog();
     clamp_min_log = tree->getClampingThresMinLog();
     clamp_max_log = tree->getClampingThresMaxLog();
+    occupied_log = tree->getOccupancyThresLog();
   }
 
   // One update of voxel k by this scan, once per scan: the first visit wins (hits are
   // visited before the clearing rays, so a voxel hit in a scan is never cleared by it).
   // octomap's arithmetic (OccupancyOcTreeBase::updateNodeLogOdds) in float: add, then clamp.
   void visit_voxel(const octomap::OcTreeKey& k, bool hit) {
-    detail::VoxelCell& c = cells.cell(k[0], k[1], k[2]);
-    if (c.visit == visit) return;
-    c.visit = visit;
-    const float old = std::isnan(c.log_odds) ? 0.f : c.log_odds;  // a new node starts at 0
+    float* log_odds = nullptr;
+    if (cells.first_visit(k[0], k[1], k[2], log_odds)) update_voxel(*log_odds, k, hit);
+  }
+  void update_voxel(float& log_odds, const octomap::OcTreeKey& k, bool hit) {
+    const float old = std::isnan(log_odds) ? 0.f : log_odds;  // a new node starts at 0
     float v = old + (hit ? hit_log : miss_log);
     if (v < clamp_min_log) v = clamp_min_log;
     if (v > clamp_max_log) v = clamp_max_log;
-    if (v == c.log_odds) return;  // at its clamp: octomap's early abort, nothing changes
-    c.log_odds = v;
-    changes.push_back(VoxelChange{morton(k), k, v});
+    if (v == log_odds) return;  // at its clamp: octomap's early abort, nothing changes
+    record_change(log_odds, k, v);
+  }
+  __attribute__((noinline)) void record_change(float& log_odds, const octomap::OcTreeKey& k, float v) {
+    const bool was_occupied = !std::isnan(log_odds) && log_odds >= occupied_log;  // isNodeOccupied
+    log_odds = v;
+    const std::uint64_t order = morton(k);
+    changes.push_back(VoxelChange{order, k, v});
+    if ((v >= occupied_log) != was_occupied)
+      occupancy_log[occupancy_changes++ % kRememberedChanges] =
+          OccupancyChange{key_center(k, params.resolution_m), order, !was_occupied};
   }
 
   // Writes this scan's changes into the octree in one depth-first pass.
@@ -228,8 +281,7 @@ struct OccupancyMap::Impl {
   }
 
   void add_ray(const Eigen::Vector3d& o, const Eigen::Vector3d& end) {
-    if (!tree->computeRayKeys(to_point3d(o), to_point3d(end), ray)) return;  // leaves the map
-    for (const auto& k : ray) visit_voxel(k, false);
+    trace_ray(*tree, to_point3d(o), to_point3d(end), [this](const octomap::OcTreeKey& k) { visit_voxel(k, false); });
   }
 };
 
@@ -249,7 +301,22 @@ const octomap::OcTree& OccupancyMap::octree() const noexcept { return *impl_->tr
 std::size_t OccupancyMap::scans_inserted() const noexcept { return impl_->scans; }
 std::size_t OccupancyMap::revision() const noexcept { return impl_->revision; }
 
+std::size_t OccupancyMap::occupancy_changes() const noexcept { return impl_->occupancy_changes; }
+
+const OccupancyChange* OccupancyMap::occupancy_change(std::size_t i) const noexcept {
+  const Impl& m = *impl_;
+  if (i >= m.occupancy_changes || m.occupancy_changes - i > Impl::kRememberedChanges) return nullptr;
+  return &m.occupancy_log[i % Impl::kRememberedChanges];
+}
+
+std::uint64_t OccupancyMap::voxel_order(const Eigen::Vector3d& p) const noexcept {
+  octomap::OcTreeKey k;
+  return p.allFinite() && impl_->tree->coordToKeyChecked(p.x(), p.y(), p.z(), k) ? morton(k) : 0;
+}
+
 void OccupancyMap::clear() noexcept {
+  // Every occupied voxel becomes unknown: beyond what the change log can tell.
+  impl_->occupancy_changes += Impl::kRememberedChanges + 1;
   impl_->tree->clear();
   impl_->cells.clear();
   impl_->scans = 0;
@@ -274,7 +341,7 @@ void OccupancyMap::integrate(const sensors::Scan& scan, bool clearing, bool clea
   ++m.revision;
   const Eigen::Vector3d& o = scan.origin_world_m;
   if (!o.allFinite()) return;
-  m.visit = m.cells.begin_visit();
+  m.cells.begin_visit();
   m.changes.clear();
   const std::size_t n = std::min({scan.is_return.size(), scan.range_m.size(), scan.point_world_m.size(),
                                   scan.direction_world.size()});

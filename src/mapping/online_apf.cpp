@@ -70,6 +70,7 @@ OnlineApfSource::OnlineApfSource(const mapping::OccupancyMap& map, const OnlineA
     : map_(&map), p_(params) {
   p_.validate();
   centers_.reserve(p_.reserve_voxels);
+  orders_.reserve(p_.reserve_voxels);
 }
 
 OnlineRepulsion OnlineApfSource::query(const Eigen::Vector3d& q) const noexcept {
@@ -101,11 +102,19 @@ OnlineRepulsion OnlineApfSource::query(const Eigen::Vector3d& q) const noexcept 
 
   // The neighbourhood walk, reused while the map is unchanged and q stays within the margin
   // it was taken with (the planner runs faster than the lidar: most cycles skip the walk).
-  const std::size_t scans = map_->revision();
-  if (p_.walk_margin_m == 0.0 || scans != walk_scans_ || !((q - walk_q_).norm() <= p_.walk_margin_m)) {
-    map_->occupied_within(q, reach + half + p_.walk_margin_m, centers_);
+  const std::size_t changes = map_->occupancy_changes();
+  // A voxel cube within reach of q has its centre within reach + half sqrt(3) (the cube's
+  // circumradius): the walk lists voxels by centre.
+  const double walk_radius = reach + half * std::sqrt(3.0) + p_.walk_margin_m;
+  bool walk = p_.walk_margin_m == 0.0 || !has_walk_ || !((q - walk_q_).norm() <= p_.walk_margin_m);
+  if (!walk && synced_changes_ != changes) walk = !patch_walk(changes, walk_radius);
+  if (walk) {
+    map_->occupied_within(q, walk_radius, centers_);
+    orders_.clear();
+    for (const Eigen::Vector3d& c : centers_) orders_.push_back(map_->voxel_order(c));
     walk_q_ = q;
-    walk_scans_ = scans;
+    has_walk_ = true;
+    synced_changes_ = changes;
     ++walks_;
   }
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -162,6 +171,29 @@ OnlineRepulsion OnlineApfSource::query(const Eigen::Vector3d& q) const noexcept 
   return r;
 }
 
+// Applies the map's changes since the walk to it: what a fresh walk from walk_q_ would list.
+// False if the map no longer remembers them all.
+bool OnlineApfSource::patch_walk(std::size_t changes, double walk_radius_m) const noexcept {
+  const double r2 = walk_radius_m * walk_radius_m;  // occupied_within()'s own test
+  for (std::size_t i = synced_changes_; i != changes; ++i) {
+    const OccupancyChange* c = map_->occupancy_change(i);
+    if (!c) return false;
+    if (!((c->center_m - walk_q_).squaredNorm() <= r2)) continue;
+    const auto at = std::lower_bound(orders_.begin(), orders_.end(), c->order);
+    const bool listed = at != orders_.end() && *at == c->order;
+    const auto k = at - orders_.begin();
+    if (c->occupied && !listed) {
+      centers_.insert(centers_.begin() + k, c->center_m);
+      orders_.insert(at, c->order);
+    } else if (!c->occupied && listed) {
+      centers_.erase(centers_.begin() + k);
+      orders_.erase(at);
+    }
+  }
+  synced_changes_ = changes;
+  return true;
+}
+
 const OnlineRepulsion& OnlineApfSource::update(const Eigen::Vector3d& q, double dt_s) noexcept {
   const Eigen::Vector3d previous = last_.filtered;
   const bool had_state = has_filter_state_;
@@ -190,7 +222,7 @@ const OnlineRepulsion& OnlineApfSource::update(const Eigen::Vector3d& q, double 
 }
 
 void OnlineApfSource::reset() noexcept {
-  walk_scans_ = std::numeric_limits<std::size_t>::max();
+  has_walk_ = false;
   last_ = OnlineRepulsion{};
   last_q_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   has_filter_state_ = false;

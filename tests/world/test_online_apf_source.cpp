@@ -11,14 +11,20 @@
 #include "geoflight/mapping/occupancy_map.hpp"
 #include "geoflight/planning/apf_planner.hpp"
 #include "geoflight/mapping/online_apf.hpp"
+#include "geoflight/math/so3.hpp"
 #include "geoflight/sensors/lidar.hpp"
+#include "test_lidar_scene.hpp"
 
 namespace {
 
 namespace gp = geoflight::planning;
 using geoflight::mapping::OccupancyMap;
 using geoflight::mapping::OccupancyMapParams;
+using geoflight::math::rotation_from_euler;
+using geoflight::sensors::LidarParams;
+using geoflight::sensors::LidarScanner;
 using geoflight::sensors::Scan;
+using geoflight::testing::lidar_scene::Scene;
 
 // Marks every point occupied with one synthetic scan (no clearing), as the lidar would.
 void mark(OccupancyMap& map, const std::vector<Eigen::Vector3d>& points) {
@@ -227,10 +233,11 @@ TEST(OnlineApfSource, QueriesReuseTheirBuffer) {
   EXPECT_EQ(src.buffer_capacity(), warm);
 }
 
-TEST(OnlineApfSource, TheRangeWalkIsRedoneOnlyForANewScanOrAMove) {
+TEST(OnlineApfSource, TheRangeWalkIsRedoneOnlyForAMoveAndPatchedWithTheMapsChanges) {
   OccupancyMap map(map_params(0.1));
   mark(map, wall_points(-3.0, -0.4));
   geoflight::mapping::OnlineApfParams p = source_params(geoflight::mapping::OnlineRepulsionMode::kNormalisedSum);
+  p.walk_margin_m = 0.2;
   geoflight::mapping::OnlineApfSource src(map, p);
   geoflight::mapping::OnlineApfParams always = p;
   always.walk_margin_m = 0.0;
@@ -242,14 +249,59 @@ TEST(OnlineApfSource, TheRangeWalkIsRedoneOnlyForANewScanOrAMove) {
   const geoflight::mapping::OnlineRepulsion reused = src.query(q2);
   EXPECT_EQ(src.map_walks(), 1u);
   const geoflight::mapping::OnlineRepulsion walked = fresh.query(q2);
-  EXPECT_LT((reused.raw - walked.raw).norm(), 1e-14);  // the same voxels within eta_0
+  EXPECT_EQ(reused.raw, walked.raw);  // the same voxels within eta_0, in the same order
   EXPECT_EQ(reused.voxels_in_range, walked.voxels_in_range);
-  src.query(q + Eigen::Vector3d(0.0, 0.3, 0.0));  // moved past the margin
+  const Eigen::Vector3d q3 = q + Eigen::Vector3d(0.0, 0.3, 0.0);
+  src.query(q3);  // moved past the margin
   EXPECT_EQ(src.map_walks(), 2u);
   mark(map, {Eigen::Vector3d(2.65, 0.05, -1.45)});  // a new scan: the voxel [2.6, 2.7] x [0, 0.1] x [-1.5, -1.4]
-  const geoflight::mapping::OnlineRepulsion after = src.query(q + Eigen::Vector3d(0.0, 0.3, 0.0));
-  EXPECT_EQ(src.map_walks(), 3u);
+  const geoflight::mapping::OnlineRepulsion after = src.query(q3);
+  EXPECT_EQ(src.map_walks(), 2u);  // the new voxel is patched in, not walked for
   EXPECT_NEAR(after.min_eta_m, std::sqrt(0.6 * 0.6 + 0.2 * 0.2) - 0.25, 1e-6);  // from (2, 0.3, -1.5)
+  EXPECT_EQ(after.raw, fresh.query(q3).raw);
+}
+
+// Along a flight past an obstacle that is then taken away, so that voxels become occupied and
+// are freed again while the vehicle moves: the patched walk gives every query the bits a
+// fresh walk gives.
+TEST(OnlineApfSource, APatchedWalkEqualsAFreshWalkToTheBitThroughoutAFlight) {
+  Scene with_box;
+  with_box.boxes = {{{2.03, -1.02, -3.0}, {2.51, 1.04, 0.0}}, {{6.0, -6.0, -5.0}, {6.5, 6.0, 0.0}}};
+  with_box.ground = true;
+  Scene without_box = with_box;
+  without_box.boxes.erase(without_box.boxes.begin());
+  LidarScanner a(with_box.meshes(), LidarParams::paper_planar());
+  LidarScanner b(without_box.meshes(), LidarParams::paper_planar());
+  OccupancyMapParams mp;
+  mp.clear_every_n_scans = 1;
+  OccupancyMap map(mp);
+  geoflight::mapping::OnlineApfParams p = source_params(geoflight::mapping::OnlineRepulsionMode::kNormalisedSum);
+  p.repulsive = {0.05, 5.5, 3};
+  geoflight::mapping::OnlineApfSource patched(map, p);
+  geoflight::mapping::OnlineApfParams always = p;
+  always.walk_margin_m = 0.0;
+  geoflight::mapping::OnlineApfSource fresh(map, always);
+  Scan scan;
+  std::size_t freed = 0, queries = 0;
+  for (int k = 0; k < 120; ++k) {
+    const Eigen::Vector3d pos(-1.0 + 0.01 * k, 0.4 * std::sin(0.05 * k), -1.5 - 0.002 * k);
+    (k < 50 ? a : b).scan(pos, rotation_from_euler(0.1 * std::sin(1.1 * k), 0.08 * std::cos(0.8 * k), 0.0), scan);
+    const std::size_t before = map.occupancy_changes();
+    map.insert_scan(scan);
+    for (std::size_t i = before; i < map.occupancy_changes(); ++i) freed += !map.occupancy_change(i)->occupied;
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Vector3d q = pos + Eigen::Vector3d(0.01 * j, -0.01 * j, 0.0);
+      const geoflight::mapping::OnlineRepulsion r1 = patched.update(q, 0.01), r2 = fresh.update(q, 0.01);
+      ASSERT_EQ(r1.raw, r2.raw) << "scan " << k << " query " << j;
+      ASSERT_EQ(r1.voxels_in_range, r2.voxels_in_range);
+      ASSERT_EQ(r1.min_eta_m, r2.min_eta_m);
+      ++queries;
+    }
+  }
+  EXPECT_GT(freed, 100u);  // the box's voxels were cleared while the walk was patched
+  EXPECT_GT(patched.last().voxels_in_range, 100u);
+  EXPECT_LT(patched.map_walks() * 10, queries);
+  EXPECT_EQ(fresh.map_walks(), queries);
 }
 
 TEST(OnlineApfSource, ParamsAreValidated) {

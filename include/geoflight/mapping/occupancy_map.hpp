@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -73,6 +74,13 @@ struct Clearance {
 
 enum class VoxelState { kUnknown, kFree, kOccupied };
 
+/// A voxel that became occupied, or stopped being occupied (freed; never unknown again).
+struct OccupancyChange {
+  Eigen::Vector3d center_m = Eigen::Vector3d::Zero();
+  std::uint64_t order = 0;  ///< its voxel_order()
+  bool occupied = false;    ///< true: became occupied
+};
+
 class OccupancyMap {
  public:
   /// Throws std::invalid_argument on bad parameters.
@@ -93,7 +101,8 @@ class OccupancyMap {
   void insert_returns(const sensors::Scan& scan) noexcept;
 
   /// Clears `centers` and fills it with the centres of occupied voxels whose centre lies
-  /// within radius_m of q. Returns their number. No allocation once centers has capacity.
+  /// within radius_m of q, in increasing voxel_order() (whether or not the tree pruned them).
+  /// Returns their number. No allocation once centers has capacity.
   std::size_t occupied_within(const Eigen::Vector3d& q, double radius_m,
                               std::vector<Eigen::Vector3d>& centers) const noexcept;
 
@@ -124,6 +133,15 @@ class OccupancyMap {
   std::size_t scans_inserted() const noexcept;
   /// Changes with every insert and clear: a cache of the map's contents is valid while it is.
   std::size_t revision() const noexcept;
+  /// Changes of the occupied set so far (insert and clear). A cache of occupied voxels made
+  /// at count c is brought up to date by changes c, c + 1, ... (clear() jumps past them).
+  std::size_t occupancy_changes() const noexcept;
+  /// Change number i, or nullptr if it has not happened or is forgotten (the map keeps the
+  /// last 65536).
+  const OccupancyChange* occupancy_change(std::size_t i) const noexcept;
+  /// The position of p's voxel in a depth-first walk of the tree (octomap's child order);
+  /// occupied_within() lists voxels in increasing order. 0 outside the map.
+  std::uint64_t voxel_order(const Eigen::Vector3d& p) const noexcept;
   void clear() noexcept;
 
  private:

@@ -64,11 +64,14 @@
 // operator() at another point than the last update()'s (e.g. a probe) queries the map afresh
 // and emits the unfiltered force there. No call allocates once the voxel buffer has grown to
 // the largest neighbourhood seen (reserve_voxels at construction). The map's range walk (about
-// 60 % of a query's cost) is redone only after a scan was inserted or q moved by walk_margin_m; call
-// reset() after OccupancyMap::clear().
+// 60 % of a query's cost) is redone only when q moved by walk_margin_m: in between, the voxels
+// that became occupied or free (OccupancyMap::occupancy_change) are inserted into or erased
+// from it in the walk's own order, so every query sums the same voxels in the same order as a
+// fresh walk would, to the bit.
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -100,9 +103,11 @@ struct OnlineApfParams {
   double max_rate_per_s = std::numeric_limits<double>::infinity();  ///< |dF_rep/dt| limit
   double max_force = std::numeric_limits<double>::infinity();       ///< |F_rep| cap
   std::size_t reserve_voxels = 32768;
-  /// The map's range walk is reused while no scan was inserted and q moved less than this
-  /// (it is taken this much wider); 0 walks on every query.
-  double walk_margin_m = 0.2;
+  /// The map's range walk is reused (and patched with the map's changes) while q moved less
+  /// than this (it is taken this much wider); 0 walks on every query. The force does not
+  /// depend on it, only the cost. city.yaml's mean query: 0.2 m 180 us (a walk every third
+  /// query), 1 m 70 us, 2 m 105 us (the sum visits more voxels than it walks less).
+  double walk_margin_m = 1.0;
 
   void validate() const;  ///< throws std::invalid_argument
 };
@@ -149,10 +154,15 @@ class OnlineApfSource {
 
   const mapping::OccupancyMap* map_;
   OnlineApfParams p_;
-  // The last range walk, reused by every query (not thread-safe: one source per thread).
+  bool patch_walk(std::size_t changes, double walk_radius_m) const noexcept;
+
+  // The last range walk in the map's voxel order, kept up to date with the map's changes
+  // and reused by every query (not thread-safe: one source per thread).
   mutable std::vector<Eigen::Vector3d> centers_;
+  mutable std::vector<std::uint64_t> orders_;  // voxel_order() of centers_, increasing
   mutable Eigen::Vector3d walk_q_ = Eigen::Vector3d::Zero();
-  mutable std::size_t walk_scans_ = std::numeric_limits<std::size_t>::max();
+  mutable bool has_walk_ = false;
+  mutable std::size_t synced_changes_ = 0;  // the map's occupancy_changes() centers_ includes
   mutable std::size_t walks_ = 0;
   OnlineRepulsion last_{};
   Eigen::Vector3d last_q_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
