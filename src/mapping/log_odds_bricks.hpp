@@ -28,9 +28,19 @@ class LogOddsBricks {
   /// Starts a visit (a scan): from now on each voxel's first_visit() is true once.
   void begin_visit() noexcept { ++visit_; }
 
-  /// Marks voxel key (x, y, z) (octomap keys, 16 bits each) visited in this visit and points
-  /// `log_odds` at its value (NaN: unknown; created so if absent). True on its first visit.
-  bool first_visit(std::uint32_t x, std::uint32_t y, std::uint32_t z, float*& log_odds) {
+  /// A voxel a visit may change.
+  struct Cell {
+    float* log_odds;               ///< its value (NaN: unknown)
+    std::uint64_t* clamped_word;   ///< its word of the brick's clamped-free bits
+    std::uint64_t bit;             ///< its bit in that word
+    /// Records whether its value now sits at the lower clamp (a miss cannot change it).
+    void set_clamped_free(bool clamped) const noexcept { *clamped_word = clamped ? (*clamped_word | bit) : (*clamped_word & ~bit); }
+  };
+
+  /// Marks voxel key (x, y, z) (octomap keys, 16 bits each) visited in this visit, creating
+  /// it unknown if absent. True, with the voxel in `cell`, on its first visit, unless it is a
+  /// miss of a voxel clamped free (nothing to change: its value is not even read).
+  bool first_visit(std::uint32_t x, std::uint32_t y, std::uint32_t z, bool hit, Cell& cell) {
     const std::uint64_t b = brick_key(x >> kBrickBits, y >> kBrickBits, z >> kBrickBits);
     if (b != last_key_ || last_ < 0) last_ = brick(b);
     const std::size_t i = static_cast<std::size_t>(last_);
@@ -39,12 +49,14 @@ class LogOddsBricks {
     Marks& marks = marks_[i];
     if (marks.visit != visit_) {  // the first voxel of this brick this visit: forget the last one's
       marks.visit = visit_;
-      for (std::uint64_t& w : marks.bits) w = 0;
+      for (std::uint64_t& w : marks.visited) w = 0;
     }
     const std::uint64_t bit = std::uint64_t{1} << (c & 63u);
-    if (marks.bits[c >> 6] & bit) return false;
-    marks.bits[c >> 6] |= bit;
-    log_odds = &bricks_[i]->log_odds[c];
+    const std::uint32_t w = c >> 6;
+    if (marks.visited[w] & bit) return false;
+    marks.visited[w] |= bit;
+    if (!hit && (marks.clamped_free[w] & bit)) return false;
+    cell = Cell{&bricks_[i]->log_odds[c], &marks.clamped_free[w], bit};
     return true;
   }
 
@@ -75,10 +87,12 @@ class LogOddsBricks {
     Brick() { std::fill(std::begin(log_odds), std::end(log_odds), std::numeric_limits<float>::quiet_NaN()); }
     float log_odds[kBrickVoxels];
   };
-  // Which voxels of a brick this visit touched: 64 bytes a brick, kept apart from the
-  // values so that a scan's marks stay in the first-level cache.
+  // Which voxels of a brick this visit touched, and which sit at the lower clamp: 136 bytes
+  // a brick, kept apart from the values so that a scan's marks stay in the fast caches and
+  // the values of clamped free space (most of what a clearing ray crosses) are never read.
   struct Marks {
-    std::uint64_t bits[kBrickVoxels / 64] = {};
+    std::uint64_t visited[kBrickVoxels / 64] = {};
+    std::uint64_t clamped_free[kBrickVoxels / 64] = {};
     std::uint32_t visit = 0;
   };
   struct Slot {

@@ -250,16 +250,18 @@ struct OccupancyMap::Impl {
   // visited before the clearing rays, so a voxel hit in a scan is never cleared by it).
   // octomap's arithmetic (OccupancyOcTreeBase::updateNodeLogOdds) in float: add, then clamp.
   void visit_voxel(const octomap::OcTreeKey& k, bool hit) {
-    float* log_odds = nullptr;
-    if (cells.first_visit(k[0], k[1], k[2], log_odds)) update_voxel(*log_odds, k, hit);
+    detail::LogOddsBricks::Cell c;
+    if (cells.first_visit(k[0], k[1], k[2], hit, c)) update_voxel(c, k, hit);
   }
-  void update_voxel(float& log_odds, const octomap::OcTreeKey& k, bool hit) {
-    const float old = std::isnan(log_odds) ? 0.f : log_odds;  // a new node starts at 0
+  void update_voxel(const detail::LogOddsBricks::Cell& c, const octomap::OcTreeKey& k, bool hit) {
+    const float now = *c.log_odds;
+    const float old = std::isnan(now) ? 0.f : now;  // a new node starts at 0
     float v = old + (hit ? hit_log : miss_log);
     if (v < clamp_min_log) v = clamp_min_log;
     if (v > clamp_max_log) v = clamp_max_log;
-    if (v == log_odds) return;  // at its clamp: octomap's early abort, nothing changes
-    record_change(log_odds, k, v);
+    c.set_clamped_free(v == clamp_min_log);
+    if (v == now) return;  // at its clamp: octomap's early abort, nothing changes
+    record_change(*c.log_odds, k, v);
   }
   __attribute__((noinline)) void record_change(float& log_odds, const octomap::OcTreeKey& k, float v) {
     const bool was_occupied = !std::isnan(log_odds) && log_odds >= occupied_log;  // isNodeOccupied
