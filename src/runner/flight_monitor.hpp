@@ -76,8 +76,12 @@ class FlightMonitor {
   const Eigen::Vector3d& current_goal() const noexcept { return goals_[std::min(goal_index_, goals_.size() - 1)]; }
   int goals_reached() const noexcept { return static_cast<int>(goal_index_); }
   double time_to_goal_s() const noexcept { return time_to_goal_s_; }  ///< < 0: never
-  /// Signed clearance of the vehicle's sphere at the last check (+inf without obstacles).
-  double clearance_m() const noexcept { return clearance_m_; }
+  /// Signed clearance of the vehicle's sphere at p, the position in_flight() last checked
+  /// (+inf without obstacles). Exact: measured now if in_flight() could skip it.
+  double clearance_m(const Eigen::Vector3d& p) noexcept {
+    if (!clearance_fresh_) measure(p);
+    return clearance_m_;
+  }
   double min_clearance_m() const noexcept { return min_clearance_m_; }  ///< +inf until checked
   bool has_obstacles() const noexcept { return world_.size() > 0; }
   int ground_touches() const noexcept { return ground_touches_; }
@@ -89,10 +93,27 @@ class FlightMonitor {
   }
   bool collided(const state::RigidBodyState& x) noexcept {
     if (!has_obstacles()) return false;
-    clearance_m_ = world_.min_distance(x.p, vehicle_radius_m_);
-    min_clearance_m_ = std::min(min_clearance_m_, clearance_m_);
+    // The clearance is 1-Lipschitz in the position (the world does not move): since the last
+    // measurement it can have fallen by at most the distance flown. While that bound stays
+    // above the least clearance so far (> 0, or the flight had ended), this state is neither
+    // a collision nor a new minimum, and the distance query is skipped. min_clearance_m()
+    // and every collision are what a query every step gives.
+    if (std::isfinite(min_clearance_m_) &&
+        measured_clearance_m_ - (x.p - measured_p_).norm() > min_clearance_m_ + kLipschitzSlack_m) {
+      clearance_fresh_ = false;
+      return false;
+    }
+    measure(x.p);
     return clearance_m_ <= 0.0;  // signed: a centre inside an obstacle is already negative
   }
+  void measure(const Eigen::Vector3d& p) noexcept {
+    clearance_m_ = measured_clearance_m_ = world_.min_distance(p, vehicle_radius_m_);
+    measured_p_ = p;
+    clearance_fresh_ = true;
+    min_clearance_m_ = std::min(min_clearance_m_, clearance_m_);
+  }
+  // Covers the distance query's rounding (its results are exact to ~1e-12 m).
+  static constexpr double kLipschitzSlack_m = 1e-9;
   void touched_down(const Eigen::Vector3d& p, double t_s) noexcept;
 
   const world::ObstacleWorld& world_;
@@ -104,6 +125,9 @@ class FlightMonitor {
   double settle_s_, hold_from_s_;  ///< hold_from_s_: the last scripted event (s)
   double held_since_s_ = -1.0, mission_done_s_ = -1.0;
   double clearance_m_ = INFINITY, min_clearance_m_ = INFINITY;
+  double measured_clearance_m_ = INFINITY;  ///< at measured_p_
+  Eigen::Vector3d measured_p_ = Eigen::Vector3d::Zero();
+  bool clearance_fresh_ = true;
   bool airborne_ = false, was_in_contact_ = false;
   int ground_touches_ = 0;
   double first_touch_s_ = -1.0;

@@ -258,7 +258,8 @@ void ClosedLoop<S>::log_row(double t_next) {
   }
   if (sc_.mission.kind != scenario::MissionKind::kWaypoints) {
     s.force = &mission_.force_at(x.p, monitor_.current_goal());
-    s.clearance_m = std::isfinite(monitor_.clearance_m()) ? monitor_.clearance_m() : -1.0;
+    const double clearance_m = monitor_.clearance_m(x.p);
+    s.clearance_m = std::isfinite(clearance_m) ? clearance_m : -1.0;
   }
   log_.write(s);
 }
