@@ -65,7 +65,7 @@ template <class Visit>
 void trace_ray(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::point3d& end, Visit&& visit) {
   octomap::OcTreeKey key, key_end;
   if (!tree.coordToKeyChecked(origin, key) || !tree.coordToKeyChecked(end, key_end) || key == key_end) return;
-  visit(key);
+  visit(std::uint32_t{key[0]}, std::uint32_t{key[1]}, std::uint32_t{key[2]});
   octomap::point3d direction = end - origin;
   const float length = static_cast<float>(direction.norm());
   direction /= length;
@@ -83,14 +83,26 @@ void trace_ray(const octomap::OcTree& tree, const octomap::point3d& origin, cons
       t_max[i] = t_delta[i] = std::numeric_limits<double>::max();
     }
   }
+  // The crossing loop in scalars (an indexed t_max[dim] or key[dim] goes through memory every
+  // step); the same comparisons, additions and stops as above, axis by axis.
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  const std::uint32_t ex = key_end[0], ey = key_end[1], ez = key_end[2];
+  std::uint32_t kx = key[0], ky = key[1], kz = key[2];
   for (;;) {
-    const int dim = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-    key[dim] = static_cast<octomap::key_type>(key[dim] + step[dim]);
-    t_max[dim] += t_delta[dim];
-    if (key == key_end) return;
+    if (tx < ty && tx < tz) {
+      kx = (kx + static_cast<std::uint32_t>(step[0])) & 0xFFFFu;  // key_type arithmetic
+      tx += t_delta[0];
+    } else if (!(tx < ty) && ty < tz) {
+      ky = (ky + static_cast<std::uint32_t>(step[1])) & 0xFFFFu;
+      ty += t_delta[1];
+    } else {
+      kz = (kz + static_cast<std::uint32_t>(step[2])) & 0xFFFFu;
+      tz += t_delta[2];
+    }
+    if (kx == ex && ky == ey && kz == ez) return;
     // Past the end without meeting its voxel (rounding): stop, as octomap does.
-    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) return;
-    visit(key);
+    if (std::min(std::min(tx, ty), tz) > length) return;
+    visit(kx, ky, kz);
   }
 }
 
@@ -249,9 +261,11 @@ struct OccupancyMap::Impl {
   // One update of voxel k by this scan, once per scan: the first visit wins (hits are
   // visited before the clearing rays, so a voxel hit in a scan is never cleared by it).
   // octomap's arithmetic (OccupancyOcTreeBase::updateNodeLogOdds) in float: add, then clamp.
-  void visit_voxel(const octomap::OcTreeKey& k, bool hit) {
+  void visit_voxel(std::uint32_t x, std::uint32_t y, std::uint32_t z, bool hit) {
     detail::LogOddsBricks::Cell c;
-    if (cells.first_visit(k[0], k[1], k[2], hit, c)) update_voxel(c, k, hit);
+    if (cells.first_visit(x, y, z, hit, c))
+      update_voxel(c, octomap::OcTreeKey(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
+                                         static_cast<octomap::key_type>(z)), hit);
   }
   void update_voxel(const detail::LogOddsBricks::Cell& c, const octomap::OcTreeKey& k, bool hit) {
     const float now = *c.log_odds;
@@ -283,7 +297,8 @@ struct OccupancyMap::Impl {
   }
 
   void add_ray(const Eigen::Vector3d& o, const Eigen::Vector3d& end) {
-    trace_ray(*tree, to_point3d(o), to_point3d(end), [this](const octomap::OcTreeKey& k) { visit_voxel(k, false); });
+    trace_ray(*tree, to_point3d(o), to_point3d(end),
+              [this](std::uint32_t x, std::uint32_t y, std::uint32_t z) { visit_voxel(x, y, z, false); });
   }
 };
 
@@ -355,7 +370,7 @@ void OccupancyMap::integrate(const sensors::Scan& scan, bool clearing, bool clea
     if (!std::isfinite(scan.range_m[i]) || !pt.allFinite()) continue;
     const bool ground = p.reject_ground && pt.z() > -p.ground_clearance_m;
     if (!ground && scan.range_m[i] <= p.insert_max_range_m && m.tree->coordToKeyChecked(to_point3d(pt), key))
-      m.visit_voxel(key, true);
+      m.visit_voxel(key[0], key[1], key[2], true);
   }
   if (clearing) {
     for (std::size_t i = 0; i < n; ++i) {
