@@ -60,19 +60,6 @@ class LogOddsBricks {
     return true;
   }
 
-  /// The voxel's log-odds, NaN if unknown; does not create anything.
-  float value(std::uint32_t x, std::uint32_t y, std::uint32_t z) const noexcept {
-    const std::int64_t i = find(brick_key(x >> kBrickBits, y >> kBrickBits, z >> kBrickBits));
-    if (i < 0) return std::numeric_limits<float>::quiet_NaN();
-    constexpr std::uint32_t m = (1u << kBrickBits) - 1u;
-    return bricks_[static_cast<std::size_t>(i)]->log_odds[(x & m) | ((y & m) << kBrickBits) | ((z & m) << (2 * kBrickBits))];
-  }
-
-  std::size_t bricks() const noexcept { return bricks_.size(); }
-  std::size_t bytes() const noexcept {
-    return bricks_.size() * (sizeof(Brick) + sizeof(Marks)) + slots_.size() * sizeof(Slot);
-  }
-
   void clear() noexcept {
     bricks_.clear();
     marks_.clear();

@@ -106,11 +106,11 @@ void trace_ray(const octomap::OcTree& tree, const octomap::point3d& origin, cons
   }
 }
 
-// A voxel's centre from its key, as the occupied walk computes it.
-Eigen::Vector3d key_center(const octomap::OcTreeKey& k, double res) noexcept {
-  return Eigen::Vector3d(static_cast<double>(std::int64_t{k[0]} - kCenterKey) + 0.5,
-                         static_cast<double>(std::int64_t{k[1]} - kCenterKey) + 0.5,
-                         static_cast<double>(std::int64_t{k[2]} - kCenterKey) + 0.5) *
+// A voxel's centre from its key: the one formula of the occupied walk and the change log, so
+// that a patched walk holds the very centres a fresh one lists.
+Eigen::Vector3d key_center(std::int64_t x, std::int64_t y, std::int64_t z, double res) noexcept {
+  return Eigen::Vector3d(static_cast<double>(x - kCenterKey) + 0.5, static_cast<double>(y - kCenterKey) + 0.5,
+                         static_cast<double>(z - kCenterKey) + 0.5) *
          res;
 }
 
@@ -212,11 +212,7 @@ class OccupiedWalker {
       block(bx + ((i & 1u) ? half : 0), by + ((i & 2u) ? half : 0), bz + ((i & 4u) ? half : 0), half);
   }
 
-  Eigen::Vector3d center(std::int64_t x, std::int64_t y, std::int64_t z) const {
-    return Eigen::Vector3d(static_cast<double>(x - kCenterKey) + 0.5, static_cast<double>(y - kCenterKey) + 0.5,
-                           static_cast<double>(z - kCenterKey) + 0.5) *
-           res_;
-  }
+  Eigen::Vector3d center(std::int64_t x, std::int64_t y, std::int64_t z) const { return key_center(x, y, z, res_); }
 
   const octomap::OcTree& tree_;
   const double res_;
@@ -284,7 +280,7 @@ struct OccupancyMap::Impl {
     changes.push_back(VoxelChange{order, k, v});
     if ((v >= occupied_log) != was_occupied)
       occupancy_log[occupancy_changes++ % kRememberedChanges] =
-          OccupancyChange{key_center(k, params.resolution_m), order, !was_occupied};
+          OccupancyChange{key_center(k[0], k[1], k[2], tree->getResolution()), order, !was_occupied};
   }
 
   // Writes this scan's changes into the octree in one depth-first pass.

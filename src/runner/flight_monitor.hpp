@@ -99,7 +99,7 @@ class FlightMonitor {
     // a collision nor a new minimum, and the distance query is skipped. min_clearance_m()
     // and every collision are what a query every step gives.
     if (std::isfinite(min_clearance_m_) &&
-        measured_clearance_m_ - (x.p - measured_p_).norm() > min_clearance_m_ + kLipschitzSlack_m) {
+        clearance_m_ - (x.p - measured_p_).norm() > min_clearance_m_ + kLipschitzSlack_m) {
       clearance_fresh_ = false;
       return false;
     }
@@ -107,7 +107,7 @@ class FlightMonitor {
     return clearance_m_ <= 0.0;  // signed: a centre inside an obstacle is already negative
   }
   void measure(const Eigen::Vector3d& p) noexcept {
-    clearance_m_ = measured_clearance_m_ = world_.min_distance(p, vehicle_radius_m_);
+    clearance_m_ = world_.min_distance(p, vehicle_radius_m_);
     measured_p_ = p;
     clearance_fresh_ = true;
     min_clearance_m_ = std::min(min_clearance_m_, clearance_m_);
@@ -124,8 +124,7 @@ class FlightMonitor {
   bool stop_when_done_;
   double settle_s_, hold_from_s_;  ///< hold_from_s_: the last scripted event (s)
   double held_since_s_ = -1.0, mission_done_s_ = -1.0;
-  double clearance_m_ = INFINITY, min_clearance_m_ = INFINITY;
-  double measured_clearance_m_ = INFINITY;  ///< at measured_p_
+  double clearance_m_ = INFINITY, min_clearance_m_ = INFINITY;  ///< clearance_m_: at measured_p_
   Eigen::Vector3d measured_p_ = Eigen::Vector3d::Zero();
   bool clearance_fresh_ = true;
   bool airborne_ = false, was_in_contact_ = false;
