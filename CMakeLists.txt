@@ -13,6 +13,7 @@ option(GEOFLIGHT_BUILD_TESTS "Build the unit tests" ON)
 option(GEOFLIGHT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(GEOFLIGHT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GEOFLIGHT_FUZZ "Build the libFuzzer targets under tests/fuzz (clang only)" OFF)
+option(GEOFLIGHT_BUILD_PYTHON "Build the Python extension (pip install . turns it on)" OFF)
 
 include(GNUInstallDirs)
 
@@ -73,6 +74,11 @@ target_link_libraries(uav_sim PRIVATE geoflight::world CLI11::CLI11 geoflight_bu
 target_compile_definitions(uav_sim PRIVATE
   GEOFLIGHT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   GEOFLIGHT_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/geoflight")
+
+# ---- Python package ------------------------------------------------------------------------
+if(GEOFLIGHT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # ---- tests and benchmarks -----------------------------------------------------------------
 if(GEOFLIGHT_BUILD_TESTS)

@@ -7,20 +7,12 @@
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <string_view>
 
 #include "geoflight/scenario/scenario.hpp"
 #include "geoflight/runner/runner.hpp"
 
 namespace {
-
-void write_file(const std::filesystem::path& p, std::string_view text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-  if (!out) throw std::runtime_error("cannot write " + p.string());
-}
 
 /// A progress bar with ETA on stderr, for runs longer than a second.
 struct Progress {
@@ -80,17 +72,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    std::filesystem::create_directories(out_dir);
-    write_file(std::filesystem::path(out_dir) / "log.csv", r.log.text());
-    write_file(std::filesystem::path(out_dir) / "summary.json", r.summary.to_json());
-    auto points_csv = [](const std::vector<Eigen::Vector3d>& pts) {
-      std::string text = "x_m,y_m,z_m\n";
-      char buf[120];
-      for (const auto& p : pts) text.append(buf, std::snprintf(buf, sizeof buf, "%.4f,%.4f,%.4f\n", p.x(), p.y(), p.z()));
-      return text;
-    };
-    if (!r.map_voxels.empty()) write_file(std::filesystem::path(out_dir) / "map_voxels.csv", points_csv(r.map_voxels));
-    if (!r.lidar_hits.empty()) write_file(std::filesystem::path(out_dir) / "lidar_hits.csv", points_csv(r.lidar_hits));
+    geoflight::sim::write_outputs(r, out_dir);
   } catch (const std::exception& e) {
     std::cerr << "uav_sim: " << e.what() << "\n";
     return 2;

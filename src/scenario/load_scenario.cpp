@@ -112,9 +112,6 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   return parse(text.str(), path, overrides);
 }
 
-std::vector<std::string> accepted_keys() {
-  const auto& k = detail::accepted_keys();
-  return {k.begin(), k.end()};
-}
+std::vector<std::string> accepted_keys() { return detail::accepted_keys(); }
 
 }  // namespace geoflight::scenario

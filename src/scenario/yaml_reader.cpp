@@ -1,13 +1,32 @@
 #include "yaml_reader.hpp"
 
 #include <cmath>
+#include <mutex>
 #include <sstream>
 
 namespace geoflight::scenario::detail {
 
-std::set<std::string>& accepted_keys() {
-  static std::set<std::string> keys;
-  return keys;
+namespace {
+struct AcceptedKeys {
+  std::mutex mutex;
+  std::set<std::string> keys;
+};
+AcceptedKeys& accepted() {
+  static AcceptedKeys k;
+  return k;
+}
+}  // namespace
+
+void note_accepted_key(std::string generic_path) {
+  AcceptedKeys& k = accepted();
+  const std::lock_guard<std::mutex> lock(k.mutex);
+  k.keys.insert(std::move(generic_path));
+}
+
+std::vector<std::string> accepted_keys() {
+  AcceptedKeys& k = accepted();
+  const std::lock_guard<std::mutex> lock(k.mutex);
+  return {k.keys.begin(), k.keys.end()};
 }
 
 namespace {
@@ -62,7 +81,7 @@ std::string Section::full(const std::string& key) const { return path_.empty() ?
 
 YAML::Node Section::get(const std::string& key) const {
   used_.insert(key);
-  accepted_keys().insert(generic(full(key)));
+  note_accepted_key(generic(full(key)));
   return node_[key];
 }
 

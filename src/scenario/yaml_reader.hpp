@@ -17,8 +17,11 @@
 
 namespace geoflight::scenario::detail {
 
-/// Every key path any loader has asked for ("mission.waypoints[].t_s"), for the docs test.
-std::set<std::string>& accepted_keys();
+/// Records a key path a loader asked for ("mission.waypoints[].t_s"), for the docs test.
+/// Thread-safe: scenarios may be loaded in several threads at once (the Python package).
+void note_accepted_key(std::string generic_path);
+/// Every key path noted so far in this process, sorted.
+std::vector<std::string> accepted_keys();
 
 class Section {
  public:

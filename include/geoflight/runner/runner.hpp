@@ -62,7 +62,9 @@ struct Summary {
 
 struct RunOptions {
   double duration_s = -1.0;  ///< < 0: the scenario's
-  /// Called now and then with the fraction done, for progress bars.
+  /// Called now and then (every 1 % of the steps) with the fraction done, for progress bars.
+  /// It may throw to abandon the flight (an interrupt): run() then throws that exception and
+  /// returns nothing.
   std::function<void(double fraction)> progress;
 };
 
@@ -74,5 +76,11 @@ struct RunResult {
 };
 
 RunResult run(const scenario::Scenario& sc, const RunOptions& options = {});
+
+/// Writes what uav_sim writes into `out_dir` (created when missing): log.csv, summary.json
+/// and, for online missions, map_voxels.csv and lidar_hits.csv (x_m,y_m,z_m, 0.1 mm). Each file
+/// is written under a temporary name and renamed, so that an interrupted write never leaves a
+/// partial file behind. Throws std::runtime_error naming the file it could not write.
+void write_outputs(const RunResult& result, const std::string& out_dir);
 
 }  // namespace geoflight::sim

@@ -1,0 +1,10 @@
+// The core's per-step classes.
+
+#include "bindings.hpp"
+
+namespace geoflight::python {
+namespace py = pybind11;
+
+void bind_core(py::module_& /*m*/) {}
+
+}  // namespace geoflight::python

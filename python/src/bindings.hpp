@@ -1,0 +1,16 @@
+#pragma once
+// The parts of the extension module geoflight._geoflight, one per layer.
+
+#include <pybind11/pybind11.h>
+
+namespace geoflight::python {
+
+/// State types and vehicle parameters (shared by both layers): RigidBodyState, FlatReference,
+/// Wrench, ExternalWrench, Rotor, QuadrotorParams.
+void bind_state(pybind11::module_& m);
+/// The core's per-step classes: allocator, controller, plant, estimators, trajectory, APF laws.
+void bind_core(pybind11::module_& m);
+/// Scenarios, flights and their results; ScenarioError.
+void bind_world(pybind11::module_& m);
+
+}  // namespace geoflight::python

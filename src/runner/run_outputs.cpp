@@ -1,0 +1,58 @@
+// The files of one flight, as uav_sim and the Python package write them.
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+
+#include "geoflight/runner/runner.hpp"
+
+namespace geoflight::sim {
+namespace {
+namespace fs = std::filesystem;
+
+/// Writes `text` to `p` through a sibling temporary file and a rename (atomic on POSIX).
+void write_file(const fs::path& p, std::string_view text) {
+  fs::path tmp = p;
+  tmp += ".part";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      throw std::runtime_error("cannot write " + p.string());
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, p, ec);
+  if (ec) throw std::runtime_error("cannot write " + p.string() + " (" + ec.message() + ")");
+}
+
+std::string points_csv(const std::vector<Eigen::Vector3d>& pts) {
+  std::string text = "x_m,y_m,z_m\n";
+  char buf[120];
+  for (const auto& p : pts) {
+    const int n = std::snprintf(buf, sizeof buf, "%.4f,%.4f,%.4f\n", p.x(), p.y(), p.z());
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  return text;
+}
+
+}  // namespace
+
+void write_outputs(const RunResult& r, const std::string& out_dir) {
+  const fs::path dir(out_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + dir.string() + " (" + ec.message() + ")");
+  write_file(dir / "log.csv", r.log.text());
+  write_file(dir / "summary.json", r.summary.to_json());
+  if (!r.map_voxels.empty()) write_file(dir / "map_voxels.csv", points_csv(r.map_voxels));
+  if (!r.lidar_hits.empty()) write_file(dir / "lidar_hits.csv", points_csv(r.lidar_hits));
+}
+
+}  // namespace geoflight::sim
