@@ -77,6 +77,8 @@ target_compile_definitions(uav_sim PRIVATE
 
 # ---- Python package ------------------------------------------------------------------------
 if(GEOFLIGHT_BUILD_PYTHON)
+  # Here rather than in python/: tests/ runs the build's module with this interpreter.
+  find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
   add_subdirectory(python)
 endif()
 

@@ -1,8 +1,7 @@
 # The Python extension geoflight._geoflight: pybind11 bindings over geoflight::world and the
 # core. Built by `pip install .` (scikit-build-core, pyproject.toml) or by the CMake build with
 # -DGEOFLIGHT_BUILD_PYTHON=ON, which lays out an importable package in <build>/python.
-set(PYBIND11_FINDPYTHON ON)
-find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)  # pybind11 uses the Python found by the top-level CMakeLists.txt
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
 file(GLOB GEOFLIGHT_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)

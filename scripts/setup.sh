@@ -10,6 +10,8 @@ GEOFLIGHT_PACKAGES=(
   libtinyobjloader-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   python3 python3-matplotlib python3-numpy python3-yaml
 )
+# The Python package (pip install .): headers, pybind11 and venv for the virtual environment.
+GEOFLIGHT_PYTHON_PACKAGES=(python3-dev python3-venv pybind11-dev)
 # The Cortex-M7 firmware test (tests/firmware/run_m7.cmake): the cross toolchain and QEMU.
 # test.sh installs them; demo.sh does not need them.
 GEOFLIGHT_FIRMWARE_PACKAGES=(
@@ -36,4 +38,16 @@ geoflight_build() {
   local dir="$1"; shift
   cmake -S "$GEOFLIGHT_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" "$@" >&2
   cmake --build "$dir" -j "${JOBS:-2}" >&2
+}
+
+# geoflight_python_env VENV_DIR: a virtual environment (from Debian's python3) with geoflight
+# installed by `pip install .` from this tree, and numpy, pandas and pytest from PyPI. The
+# package's own build tree is build/pip/ (pyproject.toml), so that a second call rebuilds only
+# what changed.
+geoflight_python_env() {
+  local venv="$1"
+  [ -x "$venv/bin/python" ] || /usr/bin/python3 -m venv "$venv" >&2
+  "$venv/bin/python" -m pip install -q --disable-pip-version-check numpy pandas pytest >&2
+  CMAKE_BUILD_PARALLEL_LEVEL="${JOBS:-2}" "$venv/bin/python" -m pip install -q --disable-pip-version-check \
+    "$GEOFLIGHT_ROOT" >&2
 }

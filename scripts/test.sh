@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
 # Builds geoflight and runs the whole test suite with ctest: unit tests in parallel, then the
 # benchmarks one at a time (they are timing programs and want a quiet machine), then the unit
-# tests again under AddressSanitizer and UndefinedBehaviorSanitizer in build-asan/.
+# tests again under AddressSanitizer and UndefinedBehaviorSanitizer in build-asan/. The Python
+# package is installed with `pip install .` into a fresh virtual environment (build/venv), and
+# its pytest suite (label python) runs against that installation.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
-geoflight_install_packages "${GEOFLIGHT_FIRMWARE_PACKAGES[@]}"
+geoflight_install_packages "${GEOFLIGHT_FIRMWARE_PACKAGES[@]}" "${GEOFLIGHT_PYTHON_PACKAGES[@]}"
 
 build="${BUILD_DIR:-$GEOFLIGHT_ROOT/build}"
-geoflight_build "$build"
+venv="${VENV_DIR:-$build/venv}"
+rm -rf "$venv"
+geoflight_python_env "$venv"
+geoflight_build "$build" -DGEOFLIGHT_PYTHON_TEST_INTERPRETER="$venv/bin/python"
 cd "$build"
 ctest --output-on-failure -j "${JOBS:-2}" -LE 'benchmark|fuzz|sanitize'
 ctest --output-on-failure -L benchmark
@@ -23,5 +28,5 @@ if [ "${GEOFLIGHT_SKIP_ASAN:-0}" != 1 ]; then
   BUILD_TYPE=RelWithDebInfo geoflight_build "$asan_build" -DGEOFLIGHT_SANITIZE=ON -DGEOFLIGHT_BUILD_BENCHMARKS=OFF
   cd "$asan_build"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    ctest --output-on-failure -j "${JOBS:-2}" -LE 'benchmark|fuzz|install|firmware'
+    ctest --output-on-failure -j "${JOBS:-2}" -LE 'benchmark|fuzz|install|firmware|python'
 fi

@@ -85,3 +85,33 @@ add_test(NAME firmware_m7
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/firmware_m7
           -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/run_m7.cmake)
 set_tests_properties(firmware_m7 PROPERTIES LABELS firmware TIMEOUT 900 SKIP_REGULAR_EXPRESSION "geoflight-firmware-skip")
+
+# ---- Python package (tests/python, label `python`; its benchmark, label `benchmark`) -------
+# Against the package pip installed into a virtual environment (scripts/test.sh passes that
+# environment's interpreter as GEOFLIGHT_PYTHON_TEST_INTERPRETER), or else against the module
+# this build made (GEOFLIGHT_BUILD_PYTHON=ON), through PYTHONPATH. pytest must be importable.
+set(GEOFLIGHT_PYTHON_TEST_INTERPRETER "" CACHE FILEPATH
+    "Python with geoflight installed, for the tests under tests/python (empty: the build's module)")
+set(python_env "GEOFLIGHT_UAV_SIM=$<TARGET_FILE:uav_sim>")
+if(GEOFLIGHT_PYTHON_TEST_INTERPRETER)
+  set(python_exe ${GEOFLIGHT_PYTHON_TEST_INTERPRETER})
+elseif(GEOFLIGHT_BUILD_PYTHON)
+  set(python_exe ${Python_EXECUTABLE})
+  list(APPEND python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endif()
+if(python_exe)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(t IN LISTS python_tests)
+    get_filename_component(n ${t} NAME_WE)
+    add_test(NAME python_${n} COMMAND ${python_exe} -m pytest -q -p no:cacheprovider ${t}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python_${n} PROPERTIES LABELS python ENVIRONMENT "${python_env}" TIMEOUT 900)
+  endforeach()
+  if(GEOFLIGHT_BUILD_BENCHMARKS)
+    foreach(b bench_core_step bench_flights)
+      add_test(NAME python_${b} COMMAND ${python_exe} ${CMAKE_CURRENT_SOURCE_DIR}/python/${b}.py
+               WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+      set_tests_properties(python_${b} PROPERTIES LABELS benchmark ENVIRONMENT "${python_env}" TIMEOUT 900)
+    endforeach()
+  endif()
+endif()

@@ -53,15 +53,15 @@ void bind_state(py::module_& m) {
            py::arg("p") = Eigen::Vector3d::Zero(), py::arg("v") = Eigen::Vector3d::Zero(),
            py::arg("R") = Eigen::Matrix3d::Identity(), py::arg("omega") = Eigen::Vector3d::Zero(),
            py::arg("rotor_speed_radps") = model::RotorVector::Zero())
-      .def_readwrite("p", &RigidBodyState::p, "position, world NED, m")
-      .def_readwrite("v", &RigidBodyState::v, "velocity, world NED, m/s")
-      .def_readwrite("R", &RigidBodyState::R, "attitude: body (FRD) to world (NED) rotation")
-      .def_readwrite("omega", &RigidBodyState::omega, "body rates, body frame, rad/s")
-      .def_readwrite("rotor_speed_radps", &RigidBodyState::rotor_speed_radps, "rotor speeds, rad/s")
       .def("all_finite", &RigidBodyState::all_finite)
       .def("__repr__", [](const RigidBodyState& s) {
         return "RigidBodyState(p=" + vec(s.p) + ", v=" + vec(s.v) + ", omega=" + vec(s.omega) + ")";
       });
+  def_eigen(x, "p", &RigidBodyState::p, "position, world NED, m");
+  def_eigen(x, "v", &RigidBodyState::v, "velocity, world NED, m/s");
+  def_eigen(x, "R", &RigidBodyState::R, "attitude: body (FRD) to world (NED) rotation");
+  def_eigen(x, "omega", &RigidBodyState::omega, "body rates, body frame, rad/s");
+  def_eigen(x, "rotor_speed_radps", &RigidBodyState::rotor_speed_radps, "rotor speeds, rad/s");
   copyable(x);
 
   py::class_<FlatReference> r(m, "FlatReference",
@@ -76,11 +76,6 @@ void bind_state(py::module_& m) {
            py::arg("a") = Eigen::Vector3d::Zero(), py::arg("j") = Eigen::Vector3d::Zero(),
            py::arg("s") = Eigen::Vector3d::Zero(), py::arg("yaw") = 0.0, py::arg("yaw_rate") = 0.0,
            py::arg("yaw_acc") = 0.0)
-      .def_readwrite("p", &FlatReference::p, "m")
-      .def_readwrite("v", &FlatReference::v, "m/s")
-      .def_readwrite("a", &FlatReference::a, "m/s^2")
-      .def_readwrite("j", &FlatReference::j, "m/s^3")
-      .def_readwrite("s", &FlatReference::s, "m/s^4")
       .def_readwrite("yaw", &FlatReference::yaw, "rad")
       .def_readwrite("yaw_rate", &FlatReference::yaw_rate, "rad/s")
       .def_readwrite("yaw_acc", &FlatReference::yaw_acc, "rad/s^2")
@@ -88,6 +83,11 @@ void bind_state(py::module_& m) {
         return "FlatReference(p=" + vec(f.p) + ", v=" + vec(f.v) + ", a=" + vec(f.a) +
                ", yaw=" + std::to_string(f.yaw) + ")";
       });
+  def_eigen(r, "p", &FlatReference::p, "m");
+  def_eigen(r, "v", &FlatReference::v, "m/s");
+  def_eigen(r, "a", &FlatReference::a, "m/s^2");
+  def_eigen(r, "j", &FlatReference::j, "m/s^3");
+  def_eigen(r, "s", &FlatReference::s, "m/s^4");
   copyable(r);
 
   py::class_<Wrench> w(m, "Wrench", "Total thrust u_T_N (N, along -z_b) and body torque tau_Nm (N m, FRD).");
@@ -95,19 +95,19 @@ void bind_state(py::module_& m) {
       .def(py::init([](double u_T_N, const Eigen::Vector3d& tau_Nm) { return Wrench{u_T_N, tau_Nm}; }),
            py::arg("u_T_N"), py::arg("tau_Nm") = Eigen::Vector3d::Zero())
       .def_readwrite("u_T_N", &Wrench::u_T_N, "N")
-      .def_readwrite("tau_Nm", &Wrench::tau_Nm, "body frame, N m")
       .def("__repr__", [](const Wrench& v) {
         return "Wrench(u_T_N=" + std::to_string(v.u_T_N) + ", tau_Nm=" + vec(v.tau_Nm) + ")";
       });
+  def_eigen(w, "tau_Nm", &Wrench::tau_Nm, "body frame, N m");
   copyable(w);
 
   py::class_<ExternalWrench> e(m, "ExternalWrench",
                                "An external force f_e_N (world NED, N) and torque tau_e_Nm (body, N m).");
   e.def(py::init<>())
       .def(py::init([](const Eigen::Vector3d& f, const Eigen::Vector3d& tau) { return ExternalWrench{f, tau}; }),
-           py::arg("f_e_N") = Eigen::Vector3d::Zero(), py::arg("tau_e_Nm") = Eigen::Vector3d::Zero())
-      .def_readwrite("f_e_N", &ExternalWrench::f_e_N, "world frame, N")
-      .def_readwrite("tau_e_Nm", &ExternalWrench::tau_e_Nm, "body frame, N m");
+           py::arg("f_e_N") = Eigen::Vector3d::Zero(), py::arg("tau_e_Nm") = Eigen::Vector3d::Zero());
+  def_eigen(e, "f_e_N", &ExternalWrench::f_e_N, "world frame, N");
+  def_eigen(e, "tau_e_Nm", &ExternalWrench::tau_e_Nm, "body frame, N m");
   copyable(e);
 
   using model::QuadrotorParams;
@@ -133,7 +133,6 @@ void bind_state(py::module_& m) {
                                 "The default is the paper's ArDrone body; ardrone() gives its X layout.");
   q.def(py::init<>())
       .def_readwrite("mass_kg", &QuadrotorParams::mass_kg)
-      .def_readwrite("inertia_kgm2", &QuadrotorParams::inertia_kgm2, "3x3, body frame, kg m^2")
       .def_readwrite("gravity_mps2", &QuadrotorParams::gravity_mps2)
       .def_property(
           "rotors",
@@ -158,6 +157,7 @@ void bind_state(py::module_& m) {
       .def("validate", &QuadrotorParams::validate, "raises ValueError naming the first offending field")
       .def("allocation_matrix", [](const QuadrotorParams& p) { return model::allocation_matrix(p); },
            "eq. (4): [tau_x, tau_y, tau_z, u_T] = A [w_1^2 .. w_4^2]");
+  def_eigen(q, "inertia_kgm2", &QuadrotorParams::inertia_kgm2, "3x3, body frame, kg m^2");
   copyable(q);
 
   using control::ControllerParams;
@@ -165,11 +165,11 @@ void bind_state(py::module_& m) {
   py::class_<GeometricGains> g(m, "GeometricGains",
                                "Diagonal gains of eqs. (11) and (13), entries x, y, z (roll, pitch, yaw); "
                                "defaults: the paper's Table I.");
-  g.def(py::init<>())
-      .def_readwrite("K_p", &GeometricGains::K_p, "N/m")
-      .def_readwrite("K_v", &GeometricGains::K_v, "N s/m")
-      .def_readwrite("K_R", &GeometricGains::K_R, "N m")
-      .def_readwrite("K_omega", &GeometricGains::K_omega, "N m s");
+  g.def(py::init<>());
+  def_eigen(g, "K_p", &GeometricGains::K_p, "N/m");
+  def_eigen(g, "K_v", &GeometricGains::K_v, "N s/m");
+  def_eigen(g, "K_R", &GeometricGains::K_R, "N m");
+  def_eigen(g, "K_omega", &GeometricGains::K_omega, "N m s");
   copyable(g);
   py::class_<ControllerParams> c(m, "ControllerParams",
                                  "The geometric controller's gains, rates and limits (0 limits are filled "
@@ -184,7 +184,6 @@ void bind_state(py::module_& m) {
       .def_readwrite("max_tilt_rad", &ControllerParams::max_tilt_rad)
       .def_readwrite("thrust_min_N", &ControllerParams::thrust_min_N, "0 = from the rotors")
       .def_readwrite("thrust_max_N", &ControllerParams::thrust_max_N, "0 = from the rotors, inf = no guard")
-      .def_readwrite("torque_max_Nm", &ControllerParams::torque_max_Nm, "body x, y, z; 0 = from the rotors")
       .def(
           "check",
           [](const ControllerParams& p) -> py::object {
@@ -193,6 +192,7 @@ void bind_state(py::module_& m) {
           },
           "None when valid, else the first offending field and what was expected")
       .def("validate", &ControllerParams::validate);
+  def_eigen(c, "torque_max_Nm", &ControllerParams::torque_max_Nm, "body x, y, z; 0 = from the rotors");
   copyable(c);
   py::class_<sim::SimParams> sp(m, "SimParams", "The RK4 plant's settings.");
   sp.def(py::init<>())

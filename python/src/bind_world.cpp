@@ -195,12 +195,13 @@ void bind_world(py::module_& m) {
   using scenario::Mission;
   using scenario::TimedWaypoint;
 
-  py::class_<TimedWaypoint>(m, "TimedWaypoint", "A waypoint of a waypoints mission: time (s), position (m, NED), yaw (rad).")
-      .def(py::init([](double t_s, const Eigen::Vector3d& p, double yaw) { return TimedWaypoint{t_s, p, yaw}; }),
-           py::arg("t_s"), py::arg("position_m"), py::arg("yaw_rad") = 0.0)
+  py::class_<TimedWaypoint> wp(m, "TimedWaypoint",
+                              "A waypoint of a waypoints mission: time (s), position (m, NED), yaw (rad).");
+  wp.def(py::init([](double t_s, const Eigen::Vector3d& p, double yaw) { return TimedWaypoint{t_s, p, yaw}; }),
+         py::arg("t_s"), py::arg("position_m"), py::arg("yaw_rad") = 0.0)
       .def_readwrite("t_s", &TimedWaypoint::t_s)
-      .def_readwrite("position_m", &TimedWaypoint::position_m)
       .def_readwrite("yaw_rad", &TimedWaypoint::yaw_rad);
+  def_eigen(wp, "position_m", &TimedWaypoint::position_m, "m, NED");
 
   py::class_<Mission>(m, "Mission", "The scenario's mission section (see docs/scenario_reference.md).")
       .def_property(

@@ -5,6 +5,16 @@
 
 namespace geoflight::python {
 
+/// An Eigen field as a property whose getter is a writable NumPy view into the object
+/// (`state.p[2] = -1` writes the field; def_readwrite would give a read-only view) and whose
+/// setter takes any array of the field's shape.
+template <class Class, class C, class T>
+void def_eigen(Class& cls, const char* name, T C::*member, const char* doc = "") {
+  cls.def_property(
+      name, [member](C& self) -> T& { return self.*member; }, [member](C& self, const T& v) { self.*member = v; },
+      doc);
+}
+
 /// State types and vehicle parameters (shared by both layers): RigidBodyState, FlatReference,
 /// Wrench, ExternalWrench, Rotor, QuadrotorParams.
 void bind_state(pybind11::module_& m);

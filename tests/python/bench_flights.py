@@ -1,0 +1,60 @@
+"""Flights through the Python package against uav_sim, and flights in threads.
+
+Prints one line per measure (medians over alternating repetitions):
+  package_vs_uav_sim_<scenario> <ratio of real-time factors, package / uav_sim>
+  threads_4_over_1 <wall time of 4 flights in 4 threads / wall time of 1 flight>
+Run by ctest (label benchmark) with GEOFLIGHT_UAV_SIM set; `--quick` takes one repetition.
+"""
+
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+import geoflight
+
+
+def uav_sim_rtf(uav_sim, name, out):
+    subprocess.run([uav_sim, "--quiet", "--scenario", name, "--out", out], check=False)
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)["real_time_factor"]
+
+
+def main():
+    uav_sim = os.environ["GEOFLIGHT_UAV_SIM"]
+    reps = 1 if "--quick" in sys.argv else 3
+    out = tempfile.mkdtemp(prefix="geoflight_bench_")
+    for name in ["free_flight.yaml", "city.yaml"]:
+        sc = geoflight.load_scenario(name)
+        package, cli = [], []
+        for _ in range(reps):
+            package.append(sc.run().summary["real_time_factor"])
+            cli.append(uav_sim_rtf(uav_sim, name, out))
+        ratio = statistics.median(package) / statistics.median(cli)
+        print(f"package_vs_uav_sim_{name.removesuffix('.yaml')} {ratio:.3f}  "
+              f"(real-time factor {statistics.median(package):.0f} against {statistics.median(cli):.0f})")
+
+    sc = geoflight.load_scenario("gazebo_offline.yaml")
+    ones, fours = [], []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        sc.run()
+        ones.append(time.perf_counter() - t0)
+        threads = [threading.Thread(target=sc.run) for _ in range(4)]
+        t0 = time.perf_counter()
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        fours.append(time.perf_counter() - t0)
+    one, four = statistics.median(ones), statistics.median(fours)
+    print(f"threads_4_over_1 {four / one:.2f}  (1 flight {one:.3f} s, 4 flights in 4 threads {four:.3f} s, "
+          f"{os.cpu_count()} cores)")
+
+
+if __name__ == "__main__":
+    main()
