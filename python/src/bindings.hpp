@@ -10,6 +10,10 @@ namespace geoflight::python {
 void bind_state(pybind11::module_& m);
 /// The core's per-step classes: allocator, controller, plant, estimators, trajectory, APF laws.
 void bind_core(pybind11::module_& m);
+/// Part of bind_core: the wrench and mass estimators and the Butterworth tuning (eqs. 23-27).
+void bind_estimation(pybind11::module_& m);
+/// Part of bind_core: the minimum-jerk trajectory and the APF force laws (eqs. 14-22).
+void bind_planning(pybind11::module_& m);
 /// Scenarios, flights and their results; ScenarioError.
 void bind_world(pybind11::module_& m);
 
