@@ -171,6 +171,12 @@ void bind_controller(py::module_& m) {
            "The thrust (N) the actuators actually produce for the last command (AllocationResult.achieved."
            "u_T_N): the outer loop's acceleration model uses it. Each inner cycle resets it to the command; "
            "non-finite values are ignored.")
+      .def(
+          "set_achieved_thrust",
+          [](GeometricController& self, const model::AllocationResult& cmd) {
+            self.set_achieved_thrust(cmd.achieved.u_T_N);
+          },
+          py::arg("cmd"), "The same with an AllocationResult: its achieved.u_T_N (one call instead of three)")
       .def("achieved_thrust_N", &GeometricController::achieved_thrust_N,
            "the thrust the outer loop's model uses, N")
       .def("output", &GeometricController::output, py::return_value_policy::copy,

@@ -1,8 +1,14 @@
-"""Cost of one closed-loop step from Python: ctrl.update + alloc.allocate + sim.step (with the
-state read back and set_achieved_thrust, as a custom loop does), on a waypoint loop around a
-hover. Times N = 20000 steps, 5 times, and prints the median as `python_step_us <value>`.
+"""Cost of one closed-loop step from Python: ctrl.update + alloc.allocate + sim.step, with the
+state read back and the achieved thrust reported, as a custom loop does
+(examples/python/custom_loop.py), on a hover and a 1 m waypoint step switched every second.
+Times N = 20000 steps, 5 times, and prints the median wall time per step:
+
+    python_step_us <value>        the loop as the example writes it (sim.step(cmd))
+    python_step_us_fields <value> the same, reading cmd.achieved.u_T_N and cmd.speed_radps
 
     PYTHONPATH=<build>/python python tests/python/bench_core_step.py
+
+The machine's other load shows in the numbers: compare runs on a quiet machine.
 """
 
 import statistics
@@ -17,14 +23,30 @@ N = 20000
 REPEATS = 5
 
 
-def run_once(n):
+def setup():
     q = gf.ardrone()
     ctrl = gf.GeometricController(q, gf.ControllerParams())
     alloc = gf.Allocator(q)
     sim = gf.QuadrotorSim(q, gf.SimParams())
     sim.reset(gf.RigidBodyState(p=np.array([0.0, 0.0, -5.0])))
-    # A hover and a step to a waypoint 1 m away, switched every second.
     refs = [gf.FlatReference(p=np.array([0.0, 0.0, -5.0])), gf.FlatReference(p=np.array([1.0, 0.0, -5.0]))]
+    return ctrl, alloc, sim, refs
+
+
+def loop(n):
+    ctrl, alloc, sim, refs = setup()
+    t0 = time.perf_counter()
+    for k in range(n):
+        out = ctrl.update(sim.state(), refs[(k // 1000) & 1])
+        cmd = alloc.allocate(out.wrench)
+        ctrl.set_achieved_thrust(cmd)
+        sim.step(cmd)
+    elapsed = time.perf_counter() - t0
+    return elapsed / n * 1e6, sim.state()
+
+
+def loop_fields(n):
+    ctrl, alloc, sim, refs = setup()
     t0 = time.perf_counter()
     for k in range(n):
         out = ctrl.update(sim.state(), refs[(k // 1000) & 1])
@@ -32,15 +54,23 @@ def run_once(n):
         ctrl.set_achieved_thrust(cmd.achieved.u_T_N)
         sim.step(cmd.speed_radps)
     elapsed = time.perf_counter() - t0
-    if not np.all(np.isfinite(sim.state().p)):
-        raise SystemExit("bench_core_step: the loop diverged")
-    return elapsed / n * 1e6
+    return elapsed / n * 1e6, sim.state()
+
+
+def median_us(fn):
+    fn(2000)  # warm-up
+    times = []
+    for _ in range(REPEATS):
+        us, x = fn(N)
+        if not (np.all(np.isfinite(x.p)) and abs(x.p[2] + 5.0) < 0.5):
+            raise SystemExit("bench_core_step: the loop did not hold its altitude")
+        times.append(us)
+    return statistics.median(times)
 
 
 def main():
-    run_once(2000)  # warm-up
-    times = [run_once(N) for _ in range(REPEATS)]
-    print(f"python_step_us {statistics.median(times):.3f}")
+    print(f"python_step_us {median_us(loop):.3f}")
+    print(f"python_step_us_fields {median_us(loop_fields):.3f}")
     return 0
 
 

@@ -335,6 +335,10 @@ def test_controller_interface():
     assert ctrl.mass_kg() == 2.0
     ctrl.set_achieved_thrust(12.5)
     assert ctrl.achieved_thrust_N() == 12.5
+    cmd = gf.AllocationResult()
+    cmd.achieved = gf.Wrench(11.0)
+    ctrl.set_achieved_thrust(cmd)
+    assert ctrl.achieved_thrust_N() == 11.0
     ctrl.set_compensation([0, 0, -1.0], [0, 0, 0])
     ctrl.update_outer(x, gf.FlatReference(p=[0, 0, -5]))
     out = ctrl.update_inner(x)
