@@ -48,7 +48,7 @@ void bind_allocation(py::module_& m) {
   py::class_<AllocationResult> r(m, "AllocationResult",
                                  "What Allocator.allocate computed: rotor speeds within their limits, the "
                                  "wrench they produce and what could not be allocated.");
-  r.def(py::init<>())
+  r.def(py::init<>(), "zero speeds, zero wrenches, no limit flags")
       .def_readwrite("achieved", &AllocationResult::achieved,
                      "the wrench those speeds produce: u_T_N (N, along -z_b), tau_Nm (N m, body FRD)")
       .def_readwrite("unallocated", &AllocationResult::unallocated,
@@ -115,7 +115,7 @@ void bind_controller(py::module_& m) {
 
   py::class_<ControllerOutput> o(m, "ControllerOutput",
                                  "What one controller cycle computed, for logging and for the estimator.");
-  o.def(py::init<>())
+  o.def(py::init<>(), "zero errors and command, R_d = identity, status kStatusOk")
       .def_readwrite("wrench", &ControllerOutput::wrench,
                      "the command: u_T_N (N, along -z_b) and tau_Nm (N m, body FRD)")
       .def_readwrite("status", &ControllerOutput::status,
@@ -200,18 +200,18 @@ void bind_sim(py::module_& m) {
       "The plant: rigid body of eq. (5) in NED with first-order motor lag, integrated by fixed-step RK4 "
       "(dt_s of SimParams); the ground is the plane z = 0 (z > 0 is below ground). state() returns a copy.");
   s.def(py::init<const model::QuadrotorParams&, const SimParams&>(), py::arg("plant"),
-        py::arg("params") = SimParams{},
+        py::arg_v("params", SimParams{}, "SimParams()"),
         "`plant` is the vehicle the simulator flies. Raises ValueError (naming the field) when the vehicle "
         "or the simulator parameters fail their checks.")
       .def_static(
           "check",
           [](const model::QuadrotorParams& p, const SimParams& sp) { return check_result(QuadrotorSim::check(p, sp)); },
-          py::arg("plant"), py::arg("params") = SimParams{},
+          py::arg("plant"), py::arg_v("params", SimParams{}, "SimParams()"),
           "None when the plant can be built, else the first offending field")
       .def("reset", &QuadrotorSim::reset, py::arg("x"), py::arg("t_s") = 0.0,
            "restart from state x (RigidBodyState, NED/FRD) at time t_s (s), off the ground")
       .def("step", static_cast<Step>(&QuadrotorSim::step), py::arg("speed_cmd_radps"),
-           py::arg("ext") = ExternalWrench{},
+           py::arg_v("ext", ExternalWrench{}, "ExternalWrench()"),
            "One RK4 step of dt_s with four rotor speed commands (rad/s; clamped to the rotor limits, a "
            "non-finite one keeps the current speed) and a constant external wrench ext (f_e_N world NED, N; "
            "tau_e_Nm body FRD, N m)")
@@ -220,10 +220,10 @@ void bind_sim(py::module_& m) {
           [](QuadrotorSim& self, const model::AllocationResult& cmd, const ExternalWrench& ext) {
             self.step(cmd.speed_radps, ext);
           },
-          py::arg("cmd"), py::arg("ext") = ExternalWrench{},
+          py::arg("cmd"), py::arg_v("ext", ExternalWrench{}, "ExternalWrench()"),
           "The same with an AllocationResult's speed_radps (saves the NumPy round trip)")
       .def("step_wrench", static_cast<StepWrench>(&QuadrotorSim::step_wrench), py::arg("w"),
-           py::arg("ext") = ExternalWrench{},
+           py::arg_v("ext", ExternalWrench{}, "ExternalWrench()"),
            "One RK4 step with ideal actuators: the Wrench (u_T_N in N along -z_b, tau_Nm in N m body FRD) "
            "applied as commanded and held over the step (non-finite components keep their previous value), "
            "with the constant external wrench ext")
@@ -238,7 +238,8 @@ void bind_sim(py::module_& m) {
            "fault injection: rotor i gives effectiveness[i] of its nominal thrust and drag (1 healthy, 0 lost); "
            "clamped to [0, 1], non-finite entries ignored")
       .def(
-          "rotor_effectiveness", [](const QuadrotorSim& self) -> model::RotorVector { return self.rotor_effectiveness(); },
+          "rotor_effectiveness",
+          [](const QuadrotorSim& self) -> model::RotorVector { return self.rotor_effectiveness(); },
           "the four rotor effectiveness factors in [0, 1] (a copy)")
       .def("plant", &QuadrotorSim::plant, py::return_value_policy::copy, "the vehicle flown (a copy)")
       .def("params", &QuadrotorSim::params, py::return_value_policy::copy, "the simulator parameters (a copy)");

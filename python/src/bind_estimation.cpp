@@ -89,7 +89,7 @@ void bind_wrench_estimator(py::module_& m) {
   py::class_<WrenchEstimatorParams> p(m, "WrenchEstimatorParams",
                                       "Configuration of the r-order momentum-based wrench estimator (eqs. 23-26), "
                                       "checked once when the estimator is built.");
-  p.def(py::init<>())
+  p.def(py::init<>(), "mass_kg 0 and inertia 0 (to be set), g 9.81, order 1, no cut-off or gains")
       .def_readwrite("mass_kg", &WrenchEstimatorParams::mass_kg, "nominal mass m, kg")
       .def_readwrite("gravity_mps2", &WrenchEstimatorParams::gravity_mps2, "g, m/s^2, along +z (NED)")
       .def_readwrite("order", &WrenchEstimatorParams::order, "r, 1..kMaxEstimatorOrder")
@@ -112,13 +112,13 @@ void bind_wrench_estimator(py::module_& m) {
   py::class_<WrenchEstimatorInput> in(m, "WrenchEstimatorInput",
                                       "One estimator sample: the measured state at the end of the step and the "
                                       "command held over it.");
-  in.def(py::init<>())
+  in.def(py::init<>(), "at rest, R = identity, zero command")
       .def(py::init([](const Vector3& v, const Vector3& omega, const Matrix3& R, double u_T, const Vector3& tau) {
              return WrenchEstimatorInput{v, omega, R, u_T, tau};
            }),
            py::arg("velocity_world_mps") = Vector3::Zero(), py::arg("omega_body_radps") = Vector3::Zero(),
            py::arg("R_body_to_world") = Matrix3::Identity(), py::arg("thrust_N") = 0.0,
-           py::arg("torque_body_Nm") = Vector3::Zero())
+           py::arg("torque_body_Nm") = Vector3::Zero(), "a sample from its fields")
       .def_readwrite("thrust_N", &WrenchEstimatorInput::thrust_N,
                      "u_T (N, along -z_b) held over the step that ends at this sample (zero-order hold)");
   eigen_field(in, "velocity_world_mps", &WrenchEstimatorInput::velocity_world_mps, "v, world NED, m/s");
@@ -189,7 +189,7 @@ void bind_mass_estimator(py::module_& m) {
   using estimation::MassEstimatorParams;
 
   py::class_<MassEstimatorParams> p(m, "MassEstimatorParams", "Configuration of the mass estimate of eq. (27).");
-  p.def(py::init<>())
+  p.def(py::init<>(), "nominal_mass_kg 0 (to be set), g 9.81, window 1 s, tolerance 1 g")
       .def_readwrite("nominal_mass_kg", &MassEstimatorParams::nominal_mass_kg,
                      "m, the mass the estimator and controller assume, kg")
       .def_readwrite("gravity_mps2", &MassEstimatorParams::gravity_mps2, "g, m/s^2")

@@ -61,7 +61,7 @@ void bind_trajectory(py::module_& m) {
   t.def(py::init([](std::vector<double> times_s, const py::object& positions_m, std::vector<double> yaw_rad) {
           return MinJerkTrajectory(std::move(times_s), to_points(positions_m, "positions_m"), yaw_rad);
         }),
-        py::arg("times_s"), py::arg("positions_m"), py::arg("yaw_rad") = std::vector<double>{},
+        py::arg("times_s"), py::arg("positions_m"), py::arg_v("yaw_rad", std::vector<double>{}, "[]"),
         "times_s: strictly increasing t_k (s); positions_m: p_k (world NED, m), an (N, 3) array or a list of "
         "3-vectors; yaw_rad: psi_k (rad), empty (yaw 0 throughout) or one per waypoint, unwrapped so that "
         "each leg turns the short way. Raises ValueError naming the inconsistent field.")
@@ -70,7 +70,7 @@ void bind_trajectory(py::module_& m) {
            "first and after the last time it holds that end point with zero derivatives.")
       .def("start_time", &MinJerkTrajectory::start_time, "t_0, s")
       .def("end_time", &MinJerkTrajectory::end_time, "t_end, s")
-      .def("num_waypoints", &MinJerkTrajectory::num_waypoints)
+      .def("num_waypoints", &MinJerkTrajectory::num_waypoints, "number of waypoints (knots)")
       .def("times", &MinJerkTrajectory::times, "the knot times, s (a list, copied)");
   copyable(t);
 }
@@ -84,9 +84,9 @@ void bind_apf(py::module_& m) {
   py::class_<AttractiveParams> a(m, "AttractiveParams",
                                  "Attractive gain k_a (eqs. 14-18) and the error norm at which f_a hands over "
                                  "to f_b (eq. 18).");
-  a.def(py::init<>())
+  a.def(py::init<>(), "k_a 0.8, switch distance 1 m (the paper)")
       .def(py::init([](double k_a, double d) { return AttractiveParams{k_a, d}; }), py::arg("k_a"),
-           py::arg("switch_distance_m") = 1.0)
+           py::arg("switch_distance_m") = 1.0, "from its fields")
       .def_readwrite("k_a", &AttractiveParams::k_a, "attractive gain; f_a = k_a e, 1/s as a velocity command")
       .def_readwrite("switch_distance_m", &AttractiveParams::switch_distance_m,
                      "|e| (m) where eq. (18) switches; the paper uses 1 m")
@@ -99,9 +99,9 @@ void bind_apf(py::module_& m) {
   py::class_<RepulsiveParams> r(m, "RepulsiveParams",
                                 "Per-obstacle repulsion of eq. (19): gain k_r, range of influence eta0_m and "
                                 "exponent gamma.");
-  r.def(py::init<>())
+  r.def(py::init<>(), "k_r 0.8, eta_0 2.5 m, gamma 3")
       .def(py::init([](double k_r, double eta0_m, int gamma) { return RepulsiveParams{k_r, eta0_m, gamma}; }),
-           py::arg("k_r"), py::arg("eta0_m") = 2.5, py::arg("gamma") = 3)
+           py::arg("k_r"), py::arg("eta0_m") = 2.5, py::arg("gamma") = 3, "from its fields")
       .def_readwrite("k_r", &RepulsiveParams::k_r, "repulsive gain k_r_i")
       .def_readwrite("eta0_m", &RepulsiveParams::eta0_m, "range of influence eta_0_i, m")
       .def_readwrite("gamma", &RepulsiveParams::gamma, "exponent, 2 or 3 (the authors flew 3)")
@@ -114,7 +114,7 @@ void bind_apf(py::module_& m) {
   py::class_<ApfParams> ap(m, "ApfParams",
                            "Gains of the total force (eq. 22): attraction, the default repulsion and the eta "
                            "clamp of eq. (20).");
-  ap.def(py::init<>())
+  ap.def(py::init<>(), "the defaults of AttractiveParams and RepulsiveParams, eta_min_m = kDefaultEtaMin_m")
       .def_readwrite("attractive", &ApfParams::attractive, "AttractiveParams")
       .def_readwrite("repulsive", &ApfParams::repulsive, "default RepulsiveParams (k_r, eta_0, gamma)")
       .def_readwrite("eta_min_m", &ApfParams::eta_min_m, "smallest eta used in eq. (20), m")
@@ -127,7 +127,7 @@ void bind_apf(py::module_& m) {
   py::class_<ObstacleInfluence> o(m, "ObstacleInfluence",
                                   "One obstacle in range, as a geometry source sees it: its clearance and "
                                   "nearest point.");
-  o.def(py::init<>())
+  o.def(py::init<>(), "eta 0, nearest point at the origin, outside, default RepulsiveParams")
       .def(py::init([](double eta_m, const Vector3& nearest_m, bool inside, const RepulsiveParams& p) {
              ObstacleInfluence x;
              x.eta_m = eta_m;
@@ -136,7 +136,8 @@ void bind_apf(py::module_& m) {
              x.params = p;
              return x;
            }),
-           py::arg("eta_m"), py::arg("nearest_m"), py::arg("inside") = false, py::arg("params") = RepulsiveParams{})
+           py::arg("eta_m"), py::arg("nearest_m"), py::arg("inside") = false,
+           py::arg_v("params", RepulsiveParams{}, "RepulsiveParams()"), "from its fields")
       .def_readwrite("eta_m", &ObstacleInfluence::eta_m, "eta_i: clearance from the vehicle to the obstacle, m")
       .def_readwrite("inside", &ObstacleInfluence::inside, "the vehicle's centre is inside the obstacle")
       .def_readwrite("params", &ObstacleInfluence::params, "this obstacle's RepulsiveParams");
@@ -144,10 +145,10 @@ void bind_apf(py::module_& m) {
   copyable(o);
 
   py::class_<ApfForce> f(m, "ApfForce", "The terms of the total force, eq. (22) (world NED).");
-  f.def(py::init<>())
+  f.def(py::init<>(), "zero forces, no obstacle in range")
       .def_readwrite("min_eta_m", &ApfForce::min_eta_m, "smallest clearance in range, m (+inf if none)")
       .def_readwrite("inside", &ApfForce::inside, "the vehicle's centre is inside some obstacle")
-      .def_readwrite("obstacles_in_range", &ApfForce::obstacles_in_range);
+      .def_readwrite("obstacles_in_range", &ApfForce::obstacles_in_range, "obstacles (or surface points) in range");
   eigen_field(f, "attractive", &ApfForce::attractive, "f_a or f_b of eq. (18)");
   eigen_field(f, "repulsive", &ApfForce::repulsive, "sum over i of f_r_i, eq. (20)");
   eigen_field(f, "total", &ApfForce::total, "F_total, eq. (22)");
@@ -160,7 +161,8 @@ void bind_apf(py::module_& m) {
   sps.def(py::init([](const py::object& points, const RepulsiveParams& p, double radius) {
             return SurfacePointSource(to_points(points, "points"), p, radius);
           }),
-          py::arg("points"), py::arg("params") = RepulsiveParams{}, py::arg("vehicle_radius_m") = 0.0,
+          py::arg("points"), py::arg_v("params", RepulsiveParams{}, "RepulsiveParams()"),
+          py::arg("vehicle_radius_m") = 0.0,
           "points: an (N, 3) array or a list of 3-vectors. Raises ValueError naming the offending field.")
       .def("points", &SurfacePointSource::points, "the surface points, world NED, m (a list, copied)");
   copyable(sps);
@@ -187,7 +189,7 @@ void bind_apf(py::module_& m) {
         p.validate();
         return attractive_potential(q, q_goal, p);
       },
-      py::arg("q"), py::arg("q_goal"), py::arg("params") = AttractiveParams{},
+      py::arg("q"), py::arg("q_goal"), py::arg_v("params", AttractiveParams{}, "AttractiveParams()"),
       "The potential whose negative gradient is eq. (18): eq. (14) inside the switch distance d, d * eq. (16) "
       "minus a constant outside (continuous and C^1 at |e| = d)");
   m.def(
@@ -196,7 +198,7 @@ void bind_apf(py::module_& m) {
         p.validate();
         return attractive_force(q, q_goal, p);
       },
-      py::arg("q"), py::arg("q_goal"), py::arg("params") = AttractiveParams{},
+      py::arg("q"), py::arg("q_goal"), py::arg_v("params", AttractiveParams{}, "AttractiveParams()"),
       "Eq. (18): f_a = k_a e for |e| < d (eq. 15), f_b = k_a d e/|e| for |e| >= d (eq. 17), e = q_goal - q "
       "(world NED, m)");
   m.def(
@@ -205,7 +207,7 @@ void bind_apf(py::module_& m) {
         p.validate();
         return repulsive_potential(eta_m, p);
       },
-      py::arg("eta_m"), py::arg("params") = RepulsiveParams{},
+      py::arg("eta_m"), py::arg_v("params", RepulsiveParams{}, "RepulsiveParams()"),
       "U_r_i, eq. (19), at clearance eta_m (m); zero beyond eta_0, +inf at eta <= 0 (not clamped)");
   m.def(
       "repulsive_magnitude",
@@ -213,7 +215,8 @@ void bind_apf(py::module_& m) {
         p.validate();
         return repulsive_magnitude(eta_m, p, eta_min_m);
       },
-      py::arg("eta_m"), py::arg("params") = RepulsiveParams{}, py::arg("eta_min_m") = kDefaultEtaMin_m,
+      py::arg("eta_m"), py::arg_v("params", RepulsiveParams{}, "RepulsiveParams()"),
+      py::arg("eta_min_m") = kDefaultEtaMin_m,
       "|f_r_i| = k_r / eta^2 (1/eta - 1/eta_0)^(gamma-1), eq. (20), with eta clamped from below at eta_min_m "
       "(m); zero beyond eta_0");
   m.def(
@@ -234,7 +237,8 @@ void bind_apf(py::module_& m) {
           for (const ObstacleInfluence& o : obstacles) acc.add(o);
         });
       },
-      py::arg("q"), py::arg("q_goal"), py::arg("params"), py::arg("obstacles") = std::vector<ObstacleInfluence>{},
+      py::arg("q"), py::arg("q_goal"), py::arg("params"),
+      py::arg_v("obstacles", std::vector<ObstacleInfluence>{}, "[]"),
       "F_total = f_a + sum_i f_r_i, eq. (22), over the given obstacles in range (world NED) -> ApfForce");
   m.def(
       "total_force",
