@@ -21,7 +21,7 @@ def main():
     traj = gf.MinJerkTrajectory([w.t_s for w in wps], [w.position_m for w in wps], [w.yaw_rad for w in wps])
 
     ctrl = gf.GeometricController(sc.vehicle, sc.controller)  # what the controller believes
-    alloc = gf.Allocator(sc.plant)  # wrench -> rotor speeds, within the rotor limits
+    alloc = gf.Allocator(sc.vehicle)  # onboard too: wrench -> rotor speeds, within the rotor limits
     sim = gf.QuadrotorSim(sc.plant, sc.simulator)  # the vehicle that flies
     sim.reset(sc.start)
 

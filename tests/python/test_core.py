@@ -165,6 +165,50 @@ def test_accessors_return_copies():
     assert ctrl.output().wrench.u_T_N > 0.0
 
 
+def test_eigen_fields_are_writable_views_of_their_object():
+    o = gf.ControllerOutput()
+    o.e_p[1] = 2.5
+    o.R_d[0, 1] = 0.5
+    assert o.e_p[1] == 2.5 and o.R_d[0, 1] == 0.5
+    r = gf.AllocationResult()
+    r.speed_radps[3] = 7.0
+    assert list(r.speed_radps) == [0, 0, 0, 7.0]
+    x = gf.WrenchEstimatorInput()
+    x.torque_body_Nm[2] = -1.0
+    assert x.torque_body_Nm[2] == -1.0
+    f = gf.ApfForce()
+    f.total[0] = 3.0
+    assert f.total[0] == 3.0
+    with pytest.raises(TypeError):
+        o.e_p = [1.0, 2.0]  # wrong shape
+
+
+def test_stateful_objects_copy_and_run_on_identically():
+    q = gf.ardrone()
+    ctrl = gf.GeometricController(q, gf.ControllerParams())
+    sim = gf.QuadrotorSim(q, gf.SimParams())
+    alloc = gf.Allocator(q)
+    sim.reset(hover_state())
+    ref = gf.FlatReference(p=[1.0, -1.0, -6.0], yaw=0.3)
+    for _ in range(50):
+        sim.step(alloc.allocate(ctrl.update(sim.state(), ref).wrench))
+    ctrl2, sim2, alloc2 = copy.copy(ctrl), copy.deepcopy(sim), copy.copy(alloc)
+    for c, s_, a in ((ctrl, sim, alloc), (ctrl2, sim2, alloc2)):
+        for _ in range(50):
+            s_.step(a.allocate(c.update(s_.state(), ref).wrench))
+    np.testing.assert_array_equal(sim.state().p, sim2.state().p)
+    np.testing.assert_array_equal(ctrl.output().e_R, ctrl2.output().e_R)
+    assert sim.time_s() == sim2.time_s() == pytest.approx(0.1)
+
+    traj = gf.MinJerkTrajectory([0.0, 1.0, 3.0], [[0, 0, 0], [1, 0, 0], [1, 1, -1]])
+    assert copy.deepcopy(traj).evaluate(2.0).p.tolist() == traj.evaluate(2.0).p.tolist()
+    src = gf.SurfacePointSource([[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]])
+    assert [p.tolist() for p in copy.copy(src).points()] == [[1, 2, 3], [4, 5, 6]]
+    assert [s.name for s in (gf.EstimatorStatus.kNotStarted, gf.EstimatorStatus.kOk,
+                             gf.EstimatorStatus.kInputRejected, gf.EstimatorStatus.kResultRejected)] == \
+        ["kNotStarted", "kOk", "kInputRejected", "kResultRejected"]
+
+
 # ---- bad parameters -----------------------------------------------------------------------
 
 
@@ -499,23 +543,38 @@ def test_wrench_estimator_converges_to_a_constant_external_force():
 # ---- a whole flight from a Python loop ----------------------------------------------------
 
 
-def fly_free_flight():
+def fly_free_flight(duration_s=None):
+    """The free_flight mission from a Python loop; returns the scenario and the plant."""
     sc = gf.load_scenario("free_flight.yaml")
     wps = sc.mission.waypoints
     traj = gf.MinJerkTrajectory([w.t_s for w in wps], [w.position_m for w in wps], [w.yaw_rad for w in wps])
     ctrl = gf.GeometricController(sc.vehicle, sc.controller)
-    alloc = gf.Allocator(sc.plant)
+    alloc = gf.Allocator(sc.vehicle)
     sim = gf.QuadrotorSim(sc.plant, sc.simulator)
     sim.reset(sc.start)
     dt = sc.simulator.dt_s
-    assert dt == 1e-3
-    for k in range(int(round(sc.duration_s / dt))):
+    assert dt == 1e-3 and sc.controller.outer_rate_hz == sc.controller.inner_rate_hz == 1000.0
+    for k in range(int(round((duration_s or sc.duration_s) / dt))):
         out = ctrl.update(sim.state(), traj.evaluate(k * dt))
         cmd = alloc.allocate(out.wrench)
         ctrl.set_achieved_thrust(cmd.achieved.u_T_N)
         sim.step(cmd.speed_radps)
-    return np.linalg.norm(sim.state().p - np.asarray(wps[-1].position_m))
+    return sc, sim
 
 
 def test_free_flight_from_a_python_loop_ends_on_the_last_waypoint():
-    assert fly_free_flight() < 0.01
+    sc, sim = fly_free_flight()
+    assert np.linalg.norm(sim.state().p - np.asarray(sc.mission.waypoints[-1].position_m)) < 0.01
+
+
+def test_python_loop_flies_as_the_cpp_runner():
+    sc = gf.load_scenario("free_flight.yaml")
+    flight = gf.run(sc)  # stops when the mission is done (t = 20 s)
+    cols = flight.log_columns
+    last = flight.log_array[-1]
+    _, sim = fly_free_flight(last[cols.index("t_s")])
+    x = sim.state()
+    p_cpp = [last[cols.index(c)] for c in ("p_x_m", "p_y_m", "p_z_m")]
+    v_cpp = [last[cols.index(c)] for c in ("v_x_mps", "v_y_mps", "v_z_mps")]
+    np.testing.assert_allclose(x.p, p_cpp, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(x.v, v_cpp, rtol=0, atol=1e-8)
