@@ -40,6 +40,24 @@ void eigen_field(py::class_<C>& c, const char* name, T C::*pm, const Extra&... e
       name, [pm](C& self) -> T& { return self.*pm; }, [pm](C& self, const T& v) { self.*pm = v; }, extra...);
 }
 
+/// A float from any Python number, or TypeError with `what`.
+double number(const py::handle& h, const char* what) {
+  try {
+    return h.cast<double>();
+  } catch (const py::cast_error&) {
+    throw py::type_error(what);
+  }
+}
+
+/// Four rotor values from an array or a sequence, or TypeError naming `field`.
+model::RotorVector rotor_vector(const py::handle& h, const char* field) {
+  try {
+    return h.cast<model::RotorVector>();
+  } catch (const py::cast_error&) {
+    throw py::type_error(std::string(field) + ": expected 4 rotor speeds (rad/s) or an AllocationResult");
+  }
+}
+
 void bind_allocation(py::module_& m) {
   using model::AllocationResult;
   using model::Allocator;
@@ -167,16 +185,19 @@ void bind_controller(py::module_& m) {
       .def("set_mass", &GeometricController::set_mass, py::arg("mass_kg"),
            "the mass (kg) used by eqs. (11)-(12) from now on; non-finite or non-positive values are ignored")
       .def("mass_kg", &GeometricController::mass_kg, "the mass eqs. (11)-(12) use, kg")
-      .def("set_achieved_thrust", &GeometricController::set_achieved_thrust, py::arg("u_T_N"),
-           "The thrust (N) the actuators actually produce for the last command (AllocationResult.achieved."
-           "u_T_N): the outer loop's acceleration model uses it. Each inner cycle resets it to the command; "
-           "non-finite values are ignored.")
       .def(
           "set_achieved_thrust",
-          [](GeometricController& self, const model::AllocationResult& cmd) {
-            self.set_achieved_thrust(cmd.achieved.u_T_N);
+          [](GeometricController& self, const py::handle& u_T_N) {
+            // One function, not two overloads: a failed overload costs about a microsecond.
+            if (PyFloat_Check(u_T_N.ptr())) return self.set_achieved_thrust(PyFloat_AS_DOUBLE(u_T_N.ptr()));
+            if (py::isinstance<model::AllocationResult>(u_T_N))
+              return self.set_achieved_thrust(u_T_N.cast<const model::AllocationResult&>().achieved.u_T_N);
+            self.set_achieved_thrust(number(u_T_N, "u_T_N: expected a thrust in N or an AllocationResult"));
           },
-          py::arg("cmd"), "The same with an AllocationResult: its achieved.u_T_N (one call instead of three)")
+          py::arg("u_T_N"),
+          "The thrust (N) the actuators actually produce for the last command, or an AllocationResult "
+          "(its achieved.u_T_N, in one call): the outer loop's acceleration model uses it. Each inner cycle "
+          "resets it to the command; non-finite values are ignored.")
       .def("achieved_thrust_N", &GeometricController::achieved_thrust_N,
            "the thrust the outer loop's model uses, N")
       .def("output", &GeometricController::output, py::return_value_policy::copy,
@@ -192,7 +213,6 @@ void bind_sim(py::module_& m) {
   using sim::SimParams;
   using state::RigidBodyState;
   using state::Wrench;
-  using Step = void (QuadrotorSim::*)(const model::RotorVector&, const ExternalWrench&);
   using StepWrench = void (QuadrotorSim::*)(const Wrench&, const ExternalWrench&);
 
   py::class_<QuadrotorSim> s(
@@ -210,18 +230,18 @@ void bind_sim(py::module_& m) {
           "None when the plant can be built, else the first offending field")
       .def("reset", &QuadrotorSim::reset, py::arg("x"), py::arg("t_s") = 0.0,
            "restart from state x (RigidBodyState, NED/FRD) at time t_s (s), off the ground")
-      .def("step", static_cast<Step>(&QuadrotorSim::step), py::arg("speed_cmd_radps"),
-           py::arg_v("ext", ExternalWrench{}, "ExternalWrench()"),
-           "One RK4 step of dt_s with four rotor speed commands (rad/s; clamped to the rotor limits, a "
-           "non-finite one keeps the current speed) and a constant external wrench ext (f_e_N world NED, N; "
-           "tau_e_Nm body FRD, N m)")
       .def(
           "step",
-          [](QuadrotorSim& self, const model::AllocationResult& cmd, const ExternalWrench& ext) {
-            self.step(cmd.speed_radps, ext);
+          [](QuadrotorSim& self, const py::handle& speed_cmd_radps, const ExternalWrench& ext) {
+            if (py::isinstance<model::AllocationResult>(speed_cmd_radps))
+              return self.step(speed_cmd_radps.cast<const model::AllocationResult&>().speed_radps, ext);
+            self.step(rotor_vector(speed_cmd_radps, "speed_cmd_radps"), ext);
           },
-          py::arg("cmd"), py::arg_v("ext", ExternalWrench{}, "ExternalWrench()"),
-          "The same with an AllocationResult's speed_radps (saves the NumPy round trip)")
+          py::arg("speed_cmd_radps"), py::arg_v("ext", ExternalWrench{}, "ExternalWrench()"),
+          "One RK4 step of dt_s with four rotor speed commands (rad/s: an array or list of 4, or an "
+          "AllocationResult, whose speed_radps are used without a NumPy round trip), clamped to the rotor "
+          "limits (a non-finite one keeps the current speed), and a constant external wrench ext (f_e_N world "
+          "NED, N; tau_e_Nm body FRD, N m)")
       .def("step_wrench", static_cast<StepWrench>(&QuadrotorSim::step_wrench), py::arg("w"),
            py::arg_v("ext", ExternalWrench{}, "ExternalWrench()"),
            "One RK4 step with ideal actuators: the Wrench (u_T_N in N along -z_b, tau_Nm in N m body FRD) "

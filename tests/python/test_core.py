@@ -329,6 +329,16 @@ def test_plant_with_hover_speeds_stays_put():
     np.testing.assert_allclose(x.omega, 0.0, atol=1e-9)
     np.testing.assert_allclose(x.R, np.eye(3), atol=1e-12)
     assert not sim.in_ground_contact()
+    # the command from a list, an array or the AllocationResult itself: the same step
+    a, b = gf.QuadrotorSim(q, gf.SimParams()), gf.QuadrotorSim(q, gf.SimParams())
+    cmd = gf.Allocator(q).allocate(gf.Wrench(16.0, [0.01, 0.0, 0.0]))
+    a.reset(x0)
+    b.reset(x0)
+    a.step(cmd)
+    b.step(list(cmd.speed_radps))
+    np.testing.assert_array_equal(a.state().p, b.state().p)
+    with pytest.raises(TypeError, match="speed_cmd_radps"):
+        a.step([1.0, 2.0, 3.0])
     # rotor_wrench is eq. (4): [tau; u_T]
     np.testing.assert_allclose(sim.rotor_wrench(speeds), [0, 0, 0, q.mass_kg * q.gravity_mps2], atol=1e-9)
 
@@ -383,6 +393,10 @@ def test_controller_interface():
     cmd.achieved = gf.Wrench(11.0)
     ctrl.set_achieved_thrust(cmd)
     assert ctrl.achieved_thrust_N() == 11.0
+    ctrl.set_achieved_thrust(9)
+    assert ctrl.achieved_thrust_N() == 9.0
+    with pytest.raises(TypeError, match="u_T_N"):
+        ctrl.set_achieved_thrust("9")
     ctrl.set_compensation([0, 0, -1.0], [0, 0, 0])
     ctrl.update_outer(x, gf.FlatReference(p=[0, 0, -5]))
     out = ctrl.update_inner(x)
