@@ -25,6 +25,17 @@ void copyable(py::class_<T>& c) {
   c.def("__deepcopy__", [](const T& self, py::dict) { return T(self); }, py::arg("memo"));
 }
 
+// An Eigen member is read through a non-const reference, so that its NumPy view is writable (a
+// def_readwrite getter returns a const reference, whose view pybind11 marks read-only).
+template <class C, class T>
+auto field_get(T C::*pm) {
+  return [pm](C& self) -> T& { return self.*pm; };
+}
+template <class C, class T>
+auto field_set(T C::*pm) {
+  return [pm](C& self, const T& value) { self.*pm = value; };
+}
+
 std::string vec(const Eigen::Ref<const Eigen::VectorXd>& v) {
   std::ostringstream s;
   s << "[";
@@ -53,11 +64,14 @@ void bind_state(py::module_& m) {
            py::arg("p") = Eigen::Vector3d::Zero(), py::arg("v") = Eigen::Vector3d::Zero(),
            py::arg("R") = Eigen::Matrix3d::Identity(), py::arg("omega") = Eigen::Vector3d::Zero(),
            py::arg("rotor_speed_radps") = model::RotorVector::Zero())
-      .def_readwrite("p", &RigidBodyState::p, "position, world NED, m")
-      .def_readwrite("v", &RigidBodyState::v, "velocity, world NED, m/s")
-      .def_readwrite("R", &RigidBodyState::R, "attitude: body (FRD) to world (NED) rotation")
-      .def_readwrite("omega", &RigidBodyState::omega, "body rates, body frame, rad/s")
-      .def_readwrite("rotor_speed_radps", &RigidBodyState::rotor_speed_radps, "rotor speeds, rad/s")
+      .def_property("p", field_get(&RigidBodyState::p), field_set(&RigidBodyState::p), "position, world NED, m")
+      .def_property("v", field_get(&RigidBodyState::v), field_set(&RigidBodyState::v), "velocity, world NED, m/s")
+      .def_property("R", field_get(&RigidBodyState::R), field_set(&RigidBodyState::R),
+                    "attitude: body (FRD) to world (NED) rotation")
+      .def_property("omega", field_get(&RigidBodyState::omega), field_set(&RigidBodyState::omega),
+                    "body rates, body frame, rad/s")
+      .def_property("rotor_speed_radps", field_get(&RigidBodyState::rotor_speed_radps),
+                    field_set(&RigidBodyState::rotor_speed_radps), "rotor speeds, rad/s")
       .def("all_finite", &RigidBodyState::all_finite)
       .def("__repr__", [](const RigidBodyState& s) {
         return "RigidBodyState(p=" + vec(s.p) + ", v=" + vec(s.v) + ", omega=" + vec(s.omega) + ")";
@@ -76,11 +90,11 @@ void bind_state(py::module_& m) {
            py::arg("a") = Eigen::Vector3d::Zero(), py::arg("j") = Eigen::Vector3d::Zero(),
            py::arg("s") = Eigen::Vector3d::Zero(), py::arg("yaw") = 0.0, py::arg("yaw_rate") = 0.0,
            py::arg("yaw_acc") = 0.0)
-      .def_readwrite("p", &FlatReference::p, "m")
-      .def_readwrite("v", &FlatReference::v, "m/s")
-      .def_readwrite("a", &FlatReference::a, "m/s^2")
-      .def_readwrite("j", &FlatReference::j, "m/s^3")
-      .def_readwrite("s", &FlatReference::s, "m/s^4")
+      .def_property("p", field_get(&FlatReference::p), field_set(&FlatReference::p), "m")
+      .def_property("v", field_get(&FlatReference::v), field_set(&FlatReference::v), "m/s")
+      .def_property("a", field_get(&FlatReference::a), field_set(&FlatReference::a), "m/s^2")
+      .def_property("j", field_get(&FlatReference::j), field_set(&FlatReference::j), "m/s^3")
+      .def_property("s", field_get(&FlatReference::s), field_set(&FlatReference::s), "m/s^4")
       .def_readwrite("yaw", &FlatReference::yaw, "rad")
       .def_readwrite("yaw_rate", &FlatReference::yaw_rate, "rad/s")
       .def_readwrite("yaw_acc", &FlatReference::yaw_acc, "rad/s^2")
@@ -95,7 +109,7 @@ void bind_state(py::module_& m) {
       .def(py::init([](double u_T_N, const Eigen::Vector3d& tau_Nm) { return Wrench{u_T_N, tau_Nm}; }),
            py::arg("u_T_N"), py::arg("tau_Nm") = Eigen::Vector3d::Zero())
       .def_readwrite("u_T_N", &Wrench::u_T_N, "N")
-      .def_readwrite("tau_Nm", &Wrench::tau_Nm, "body frame, N m")
+      .def_property("tau_Nm", field_get(&Wrench::tau_Nm), field_set(&Wrench::tau_Nm), "body frame, N m")
       .def("__repr__", [](const Wrench& v) {
         return "Wrench(u_T_N=" + std::to_string(v.u_T_N) + ", tau_Nm=" + vec(v.tau_Nm) + ")";
       });
@@ -106,8 +120,9 @@ void bind_state(py::module_& m) {
   e.def(py::init<>())
       .def(py::init([](const Eigen::Vector3d& f, const Eigen::Vector3d& tau) { return ExternalWrench{f, tau}; }),
            py::arg("f_e_N") = Eigen::Vector3d::Zero(), py::arg("tau_e_Nm") = Eigen::Vector3d::Zero())
-      .def_readwrite("f_e_N", &ExternalWrench::f_e_N, "world frame, N")
-      .def_readwrite("tau_e_Nm", &ExternalWrench::tau_e_Nm, "body frame, N m");
+      .def_property("f_e_N", field_get(&ExternalWrench::f_e_N), field_set(&ExternalWrench::f_e_N), "world frame, N")
+      .def_property("tau_e_Nm", field_get(&ExternalWrench::tau_e_Nm), field_set(&ExternalWrench::tau_e_Nm),
+                    "body frame, N m");
   copyable(e);
 
   using model::QuadrotorParams;
@@ -133,7 +148,8 @@ void bind_state(py::module_& m) {
                                 "The default is the paper's ArDrone body; ardrone() gives its X layout.");
   q.def(py::init<>())
       .def_readwrite("mass_kg", &QuadrotorParams::mass_kg)
-      .def_readwrite("inertia_kgm2", &QuadrotorParams::inertia_kgm2, "3x3, body frame, kg m^2")
+      .def_property("inertia_kgm2", field_get(&QuadrotorParams::inertia_kgm2),
+                    field_set(&QuadrotorParams::inertia_kgm2), "3x3, body frame, kg m^2")
       .def_readwrite("gravity_mps2", &QuadrotorParams::gravity_mps2)
       .def_property(
           "rotors",
@@ -166,10 +182,10 @@ void bind_state(py::module_& m) {
                                "Diagonal gains of eqs. (11) and (13), entries x, y, z (roll, pitch, yaw); "
                                "defaults: the paper's Table I.");
   g.def(py::init<>())
-      .def_readwrite("K_p", &GeometricGains::K_p, "N/m")
-      .def_readwrite("K_v", &GeometricGains::K_v, "N s/m")
-      .def_readwrite("K_R", &GeometricGains::K_R, "N m")
-      .def_readwrite("K_omega", &GeometricGains::K_omega, "N m s");
+      .def_property("K_p", field_get(&GeometricGains::K_p), field_set(&GeometricGains::K_p), "N/m")
+      .def_property("K_v", field_get(&GeometricGains::K_v), field_set(&GeometricGains::K_v), "N s/m")
+      .def_property("K_R", field_get(&GeometricGains::K_R), field_set(&GeometricGains::K_R), "N m")
+      .def_property("K_omega", field_get(&GeometricGains::K_omega), field_set(&GeometricGains::K_omega), "N m s");
   copyable(g);
   py::class_<ControllerParams> c(m, "ControllerParams",
                                  "The geometric controller's gains, rates and limits (0 limits are filled "
@@ -184,7 +200,8 @@ void bind_state(py::module_& m) {
       .def_readwrite("max_tilt_rad", &ControllerParams::max_tilt_rad)
       .def_readwrite("thrust_min_N", &ControllerParams::thrust_min_N, "0 = from the rotors")
       .def_readwrite("thrust_max_N", &ControllerParams::thrust_max_N, "0 = from the rotors, inf = no guard")
-      .def_readwrite("torque_max_Nm", &ControllerParams::torque_max_Nm, "body x, y, z; 0 = from the rotors")
+      .def_property("torque_max_Nm", field_get(&ControllerParams::torque_max_Nm),
+                    field_set(&ControllerParams::torque_max_Nm), "body x, y, z; 0 = from the rotors")
       .def(
           "check",
           [](const ControllerParams& p) -> py::object {

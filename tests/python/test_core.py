@@ -149,7 +149,7 @@ def test_accessors_return_copies():
     sim = gf.QuadrotorSim(q, gf.SimParams())
     sim.reset(hover_state())
     x = sim.state()
-    x.p = [100.0, 0.0, 0.0]  # (RigidBodyState fields are read-only views: set whole)
+    x.p[0] = 100.0
     assert sim.state().p[0] == 0.0
     alloc = gf.Allocator(q)
     speeds = alloc.allocate(gf.Wrench(q.mass_kg * G)).speed_radps
@@ -181,6 +181,17 @@ def test_eigen_fields_are_writable_views_of_their_object():
     assert f.total[0] == 3.0
     with pytest.raises(TypeError):
         o.e_p = [1.0, 2.0]  # wrong shape
+    # the state types too: a reference or a state edited in place
+    ref = gf.FlatReference()
+    ref.p[2] = -5.0
+    assert ref.p[2] == -5.0
+    x = gf.RigidBodyState()
+    x.R[0, 0] = -1.0
+    x.rotor_speed_radps[1] = 300.0
+    assert x.R[0, 0] == -1.0 and x.rotor_speed_radps[1] == 300.0
+    c = gf.ControllerParams()
+    c.gains.K_p[0] = 7.0
+    assert c.gains.K_p[0] == 7.0
 
 
 def test_stateful_objects_copy_and_run_on_identically():
