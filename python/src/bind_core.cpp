@@ -229,7 +229,7 @@ void bind_sim(py::module_& m) {
           py::arg("plant"), py::arg_v("params", SimParams{}, "SimParams()"),
           "None when the plant can be built, else the first offending field")
       .def("reset", &QuadrotorSim::reset, py::arg("x"), py::arg("t_s") = 0.0,
-           "restart from state x (RigidBodyState, NED/FRD) at time t_s (s), off the ground")
+           "restart from state x (RigidBodyState, NED/FRD) at time t_s (s), ground contact cleared")
       .def(
           "step",
           [](QuadrotorSim& self, const py::handle& speed_cmd_radps, const ExternalWrench& ext) {

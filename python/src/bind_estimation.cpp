@@ -11,6 +11,8 @@
 #include "geoflight/estimation/butterworth.hpp"
 #include "geoflight/estimation/mass_estimator.hpp"
 #include "geoflight/estimation/wrench_estimator.hpp"
+#include "geoflight/state/rigid_body_state.hpp"
+#include "geoflight/state/wrench.hpp"
 
 namespace geoflight::python {
 namespace py = pybind11;
@@ -121,6 +123,15 @@ void bind_wrench_estimator(py::module_& m) {
            py::arg("torque_body_Nm") = Vector3::Zero(), "a sample from its fields")
       .def_readwrite("thrust_N", &WrenchEstimatorInput::thrust_N,
                      "u_T (N, along -z_b) held over the step that ends at this sample (zero-order hold)");
+  in.def_static(
+      "from_state",
+      [](const state::RigidBodyState& x, const state::Wrench& w) {
+        return WrenchEstimatorInput{x.v, x.omega, x.R, w.u_T_N, w.tau_Nm};
+      },
+      py::arg("x"), py::arg("command"),
+      "The sample of a state x (RigidBodyState: its v, omega and R) and the command held over the step "
+      "that ended there (a Wrench, e.g. AllocationResult.achieved or Allocator.wrench_from_speeds of the "
+      "rotor speeds), in one call");
   eigen_field(in, "velocity_world_mps", &WrenchEstimatorInput::velocity_world_mps, "v, world NED, m/s");
   eigen_field(in, "omega_body_radps", &WrenchEstimatorInput::omega_body_radps, "omega, body FRD, rad/s");
   eigen_field(in, "R_body_to_world", &WrenchEstimatorInput::R_body_to_world, "R: body FRD to world NED");

@@ -103,6 +103,10 @@ def test_wrench_estimator_params_and_input_round_trip():
     np.testing.assert_array_equal(x.R_body_to_world, np.eye(3))
     assert x.thrust_N == 14.0
     np.testing.assert_array_equal(x.torque_body_Nm, [0.01, 0.02, 0.03])
+    s = gf.RigidBodyState(v=[1.0, 2.0, 3.0], omega=[0.1, 0.2, 0.3])
+    z = gf.WrenchEstimatorInput.from_state(s, gf.Wrench(14.0, [0.01, 0.02, 0.03]))
+    for f in ("velocity_world_mps", "omega_body_radps", "R_body_to_world", "thrust_N", "torque_body_Nm"):
+        np.testing.assert_array_equal(getattr(z, f), getattr(x, f))
     y = gf.WrenchEstimatorInput(velocity_world_mps=[1, 2, 3], thrust_N=14.0)
     np.testing.assert_array_equal(y.velocity_world_mps, [1, 2, 3])
     assert y.thrust_N == 14.0
@@ -538,18 +542,13 @@ def test_wrench_estimator_converges_to_a_constant_external_force():
     est.reset(x.v, x.omega, x.R)
     ref = gf.FlatReference(p=[0.0, 0.0, -5.0])
     dt = sp.dt_s
-    inp = gf.WrenchEstimatorInput()
     for _ in range(4000):
         out = ctrl.update(sim.state(), ref)
         cmd = alloc.allocate(out.wrench)
         ctrl.set_achieved_thrust(cmd.achieved.u_T_N)
         sim.step(cmd, ext)
         x = sim.state()
-        inp.velocity_world_mps = x.v
-        inp.omega_body_radps = x.omega
-        inp.R_body_to_world = x.R
-        inp.thrust_N = cmd.achieved.u_T_N
-        inp.torque_body_Nm = cmd.achieved.tau_Nm
+        inp = gf.WrenchEstimatorInput.from_state(x, cmd.achieved)
         est.update(inp, dt)
     assert est.status() == gf.EstimatorStatus.kOk and est.rejected_samples() == 0
     f_hat = est.force_world_N()
