@@ -518,10 +518,13 @@ def test_mass_estimator():
     assert m.mass_kg() == 1.5
 
 
-def test_wrench_estimator_converges_to_a_constant_external_force():
+@pytest.mark.parametrize("motor_lag", [False, True])
+def test_wrench_estimator_converges_to_a_constant_external_force(motor_lag):
     q = gf.ardrone()
     sp = gf.SimParams()
-    sp.motor_dynamics = False  # the command is what the rotors give over the step
+    # Without the lag the command is what the rotors give over the step; with it, the estimator
+    # is told the wrench of the rotor speeds at the sample (as the runner does).
+    sp.motor_dynamics = motor_lag
     sim = gf.QuadrotorSim(q, sp)
     alloc = gf.Allocator(q)
     ctrl = gf.GeometricController(q, gf.ControllerParams())
@@ -537,7 +540,7 @@ def test_wrench_estimator_converges_to_a_constant_external_force():
 
     f_e = np.array([0.6, -0.4, 0.5])
     ext = gf.ExternalWrench(f_e, [0.0, 0.0, 0.0])
-    x = hover_state()
+    x = gf.RigidBodyState(p=[0.0, 0.0, -5.0], rotor_speed_radps=alloc.allocate(gf.Wrench(q.mass_kg * G)).speed_radps)
     sim.reset(x)
     est.reset(x.v, x.omega, x.R)
     ref = gf.FlatReference(p=[0.0, 0.0, -5.0])
@@ -548,7 +551,8 @@ def test_wrench_estimator_converges_to_a_constant_external_force():
         ctrl.set_achieved_thrust(cmd.achieved.u_T_N)
         sim.step(cmd, ext)
         x = sim.state()
-        inp = gf.WrenchEstimatorInput.from_state(x, cmd.achieved)
+        applied = alloc.wrench_from_speeds(x.rotor_speed_radps) if motor_lag else cmd.achieved
+        inp = gf.WrenchEstimatorInput.from_state(x, applied)
         est.update(inp, dt)
     assert est.status() == gf.EstimatorStatus.kOk and est.rejected_samples() == 0
     f_hat = est.force_world_N()
