@@ -7,6 +7,7 @@
 // Eigen fields of such a copy are NumPy views into it (writing an element writes the copy).
 
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include <cstdint>
@@ -49,8 +50,17 @@ double number(const py::handle& h, const char* what) {
   }
 }
 
-/// Four rotor values from an array or a sequence, or TypeError naming `field`.
+/// Four rotor values from an array or a sequence, or TypeError naming `field`. A float64 array
+/// of 4 (an AllocationResult's speed_radps, say) is read in place: pybind11's Eigen caster makes
+/// a converted copy of the array first, which cost more than the RK4 step.
 model::RotorVector rotor_vector(const py::handle& h, const char* field) {
+  if (py::isinstance<py::array_t<double>>(h)) {
+    const auto a = py::reinterpret_borrow<py::array_t<double>>(h);
+    if (a.ndim() == 1 && a.shape(0) == model::kRotors) {
+      const auto r = a.unchecked<1>();
+      return model::RotorVector(r(0), r(1), r(2), r(3));
+    }
+  }
   try {
     return h.cast<model::RotorVector>();
   } catch (const py::cast_error&) {

@@ -352,6 +352,14 @@ def test_plant_with_hover_speeds_stays_put():
     a.step(cmd)
     b.step(list(cmd.speed_radps))
     np.testing.assert_array_equal(a.state().p, b.state().p)
+    strided = np.zeros(8)
+    strided[::2] = cmd.speed_radps
+    frozen = np.array(cmd.speed_radps)
+    frozen.setflags(write=False)
+    for given in (cmd.speed_radps, strided[::2], frozen, frozen.reshape(4, 1), tuple(frozen)):
+        a.step(cmd)
+        b.step(given)
+        np.testing.assert_array_equal(a.state().p, b.state().p)
     with pytest.raises(TypeError, match="speed_cmd_radps"):
         a.step([1.0, 2.0, 3.0])
     # rotor_wrench is eq. (4): [tau; u_T]
