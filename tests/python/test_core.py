@@ -614,3 +614,45 @@ def test_python_loop_flies_as_the_cpp_runner():
     v_cpp = [last[cols.index(c)] for c in ("v_x_mps", "v_y_mps", "v_z_mps")]
     np.testing.assert_allclose(x.p, p_cpp, rtol=0, atol=1e-8)
     np.testing.assert_allclose(x.v, v_cpp, rtol=0, atol=1e-8)
+
+
+# ---- documentation ------------------------------------------------------------------------
+
+CORE_CLASSES = ["Allocator", "AllocationResult", "GeometricController", "ControllerOutput", "QuadrotorSim",
+                "WrenchEstimatorParams", "WrenchEstimatorInput", "WrenchEstimator", "EstimatorStatus",
+                "MassEstimatorParams", "MassEstimator", "MinJerkTrajectory", "AttractiveParams", "RepulsiveParams",
+                "ApfParams", "ObstacleInfluence", "ApfForce", "SurfacePointSource"]
+CORE_FUNCTIONS = ["butterworth_gains", "butterworth_coefficients", "coefficients_from_gains",
+                  "gains_from_coefficients", "is_hurwitz", "attractive_potential_quadratic",
+                  "attractive_potential_conic", "attractive_potential", "attractive_force", "repulsive_potential",
+                  "repulsive_magnitude", "repulsive_force", "total_force", "discretise_cylinder_surface"]
+
+
+def described(doc, name):
+    """The docstring's text beyond pybind11's signature lines."""
+    lines = [ln.strip() for ln in (doc or "").splitlines() if ln.strip()]
+    return [ln for ln in lines if not ln.startswith(name + "(") and ln != "Overloaded function."
+            and not (ln[:1].isdigit() and ". " + name + "(" in ln)]
+
+
+@pytest.mark.parametrize("name", CORE_CLASSES)
+def test_every_class_method_and_field_is_documented(name):
+    cls = getattr(gf, name)
+    assert (cls.__doc__ or "").strip()
+    undocumented = []
+    for attr, v in vars(cls).items():
+        if attr.startswith("_") and attr != "__init__" or attr in ("name", "value"):
+            continue
+        if attr == "__init__" and name == "EstimatorStatus":  # py::enum_'s own (from an int)
+            continue
+        if isinstance(v, property):
+            if not (v.__doc__ or "").strip():
+                undocumented.append(attr)
+        elif callable(v) and not described(v.__doc__, attr):
+            undocumented.append(attr)
+    assert not undocumented
+
+
+@pytest.mark.parametrize("name", CORE_FUNCTIONS)
+def test_every_function_is_documented(name):
+    assert described(getattr(gf, name).__doc__, name)
