@@ -13,10 +13,13 @@ target_link_libraries(geoflight_python PRIVATE geoflight::world geoflight_build_
 
 # The build tree's package: the Python sources beside the module, so that
 # PYTHONPATH=<build>/python imports it without installing.
+# Copied on every build (copy_if_different), not only when the module is relinked.
 file(GLOB GEOFLIGHT_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/geoflight/*)
-add_custom_command(TARGET geoflight_python POST_BUILD
+add_custom_target(geoflight_python_files ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/geoflight
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${GEOFLIGHT_PYTHON_FILES} ${CMAKE_CURRENT_BINARY_DIR}/geoflight
   VERBATIM)
+add_dependencies(geoflight_python geoflight_python_files)
 
 # The wheel (install component "python", relative to site-packages): the module, and the
 # scenarios and meshes so that bare scenario names resolve in an installed package.

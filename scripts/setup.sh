@@ -5,7 +5,7 @@ set -euo pipefail
 
 GEOFLIGHT_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 GEOFLIGHT_PACKAGES=(
-  cmake g++ make clang libclang-rt-14-dev
+  cmake g++ make ccache clang libclang-rt-14-dev
   libeigen3-dev libfcl-dev libccd-dev liboctomap-dev libyaml-cpp-dev libembree-dev
   libtinyobjloader-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   python3 python3-matplotlib python3-numpy python3-yaml
@@ -33,10 +33,13 @@ geoflight_install_packages() {
   fi
 }
 
+# GEOFLIGHT_CCACHE=1 (test.sh sets it, with CCACHE_DIR in its build tree): compile through ccache,
+# so that the library objects the pip build made are not compiled again by the CMake build.
 # geoflight_build BUILD_DIR [extra cmake args...]
 geoflight_build() {
   local dir="$1"; shift
-  cmake -S "$GEOFLIGHT_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" "$@" >&2
+  cmake -S "$GEOFLIGHT_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" \
+    ${GEOFLIGHT_CCACHE:+-DCMAKE_CXX_COMPILER_LAUNCHER=ccache} "$@" >&2
   cmake --build "$dir" -j "${JOBS:-2}" >&2
 }
 
@@ -47,7 +50,10 @@ geoflight_build() {
 geoflight_python_env() {
   local venv="$1"
   [ -x "$venv/bin/python" ] || /usr/bin/python3 -m venv "$venv" >&2
-  "$venv/bin/python" -m pip install -q --disable-pip-version-check numpy pandas pytest >&2
-  CMAKE_BUILD_PARALLEL_LEVEL="${JOBS:-2}" "$venv/bin/python" -m pip install -q --disable-pip-version-check \
+  "$venv/bin/python" -m pip install -q --disable-pip-version-check "numpy<2" pandas pytest pybind11-stubgen==2.5.5 >&2
+  # The compiler and launcher of geoflight_build, so that its ccache serves the world library's
+  # objects to the main build (Python's sysconfig would name x86_64-linux-gnu-g++).
+  CXX="${CXX:-c++}" CMAKE_CXX_COMPILER_LAUNCHER="${GEOFLIGHT_CCACHE:+ccache}" \
+    CMAKE_BUILD_PARALLEL_LEVEL="${JOBS:-2}" "$venv/bin/python" -m pip install -q --disable-pip-version-check \
     "$GEOFLIGHT_ROOT" >&2
 }

@@ -1,6 +1,7 @@
 # One GoogleTest executable per folder under tests/ (core, world, ...): every test_*.cpp in
 # the folder is part of it, so adding a test never means editing this file.
 find_package(GTest REQUIRED)
+option(GEOFLIGHT_UNITY_TESTS "Compile the test executables in batches of files (unity build)" OFF)
 include(GoogleTest)
 
 function(geoflight_test_suite name link)
@@ -9,6 +10,11 @@ function(geoflight_test_suite name link)
     return()
   endif()
   add_executable(test_${name} ${sources})
+  # Four test files a translation unit: Eigen and GoogleTest are parsed and instantiated once
+  # per batch, not once per file (6 core test files: 66 s apart, 42 s as one unit, measured
+  # 2026-12-17 on the 2-vCPU EPYC VM). A file's helpers live in an anonymous namespace named
+  # after the file's subject, so that batching cannot join two of them.
+  set_target_properties(test_${name} PROPERTIES UNITY_BUILD ${GEOFLIGHT_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 4)
   target_link_libraries(test_${name} PRIVATE ${link} GTest::gtest GTest::gtest_main geoflight_build_flags)
   target_compile_definitions(test_${name} PRIVATE
     GEOFLIGHT_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
@@ -22,36 +28,40 @@ geoflight_test_suite(core geoflight::core)
 # One translation unit per header (each must be self-contained), generated at configure time
 # for every header the glob finds, compiled in the normal build: a throw, an RTTI use or a
 # warning in a core header breaks the build. -O0: only the front end's checks are wanted.
-set(core_header_flags -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror -Wdouble-promotion)
-file(GLOB_RECURSE core_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
-  ${PROJECT_SOURCE_DIR}/include/geoflight/core/*.hpp ${PROJECT_SOURCE_DIR}/include/geoflight/math/*.hpp
-  ${PROJECT_SOURCE_DIR}/include/geoflight/state/*.hpp ${PROJECT_SOURCE_DIR}/include/geoflight/model/*.hpp
-  ${PROJECT_SOURCE_DIR}/include/geoflight/control/*.hpp ${PROJECT_SOURCE_DIR}/include/geoflight/estimation/*.hpp
-  ${PROJECT_SOURCE_DIR}/include/geoflight/planning/*.hpp ${PROJECT_SOURCE_DIR}/include/geoflight/trajectory/*.hpp
-  ${PROJECT_SOURCE_DIR}/include/geoflight/sim/*.hpp)
-set(core_header_sources "")
-foreach(h IN LISTS core_headers)
-  string(MAKE_C_IDENTIFIER "${h}" name)
-  set(tu ${CMAKE_CURRENT_BINARY_DIR}/core_headers/${name}.cpp)
-  file(CONFIGURE OUTPUT ${tu} CONTENT "#include \"${h}\"\n")
-  list(APPEND core_header_sources ${tu})
-endforeach()
-# The single-precision instantiations of the core (tests/core/float_instantiation_*.cpp) are
-# held to the same flags: a double constant in a float cycle is a -Wdouble-promotion error.
-# The double ones (double_instantiation_*.cpp) check the no-throw build of the default scalar.
-file(GLOB float_instantiations CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/float_instantiation_*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/core/double_instantiation_*.cpp)
-add_library(core_headers_no_exceptions OBJECT ${core_header_sources} ${float_instantiations})
-target_link_libraries(core_headers_no_exceptions PRIVATE geoflight::core)
-target_compile_options(core_headers_no_exceptions PRIVATE ${core_header_flags} -O0)
-list(LENGTH core_headers n_core_headers)
-# The test rebuilds the target (a no-op when the build is current), so that ctest -L core
-# reports a header that stopped compiling.
-add_test(NAME core_headers_no_exceptions
-  COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target core_headers_no_exceptions)
-set_tests_properties(core_headers_no_exceptions PROPERTIES LABELS core)
-string(JOIN " " core_header_flags_text ${core_header_flags})
-message(STATUS "${n_core_headers} core headers, each compiled alone with ${core_header_flags_text}")
+# Compile-only checks without sanitizer flags: the sanitizer tree would repeat the release
+# tree's compile of the same code with the same flags, so it leaves them out.
+if(NOT GEOFLIGHT_SANITIZE)
+  set(core_header_flags -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror -Wdouble-promotion)
+  file(GLOB_RECURSE core_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
+    ${PROJECT_SOURCE_DIR}/include/geoflight/core/*.hpp ${PROJECT_SOURCE_DIR}/include/geoflight/math/*.hpp
+    ${PROJECT_SOURCE_DIR}/include/geoflight/state/*.hpp ${PROJECT_SOURCE_DIR}/include/geoflight/model/*.hpp
+    ${PROJECT_SOURCE_DIR}/include/geoflight/control/*.hpp ${PROJECT_SOURCE_DIR}/include/geoflight/estimation/*.hpp
+    ${PROJECT_SOURCE_DIR}/include/geoflight/planning/*.hpp ${PROJECT_SOURCE_DIR}/include/geoflight/trajectory/*.hpp
+    ${PROJECT_SOURCE_DIR}/include/geoflight/sim/*.hpp)
+  set(core_header_sources "")
+  foreach(h IN LISTS core_headers)
+    string(MAKE_C_IDENTIFIER "${h}" name)
+    set(tu ${CMAKE_CURRENT_BINARY_DIR}/core_headers/${name}.cpp)
+    file(CONFIGURE OUTPUT ${tu} CONTENT "#include \"${h}\"\n")
+    list(APPEND core_header_sources ${tu})
+  endforeach()
+  # The single-precision instantiations of the core (tests/core/float_instantiation_*.cpp) are
+  # held to the same flags: a double constant in a float cycle is a -Wdouble-promotion error.
+  # The double ones (double_instantiation_*.cpp) check the no-throw build of the default scalar.
+  file(GLOB float_instantiations CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/float_instantiation_*.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/core/double_instantiation_*.cpp)
+  add_library(core_headers_no_exceptions OBJECT ${core_header_sources} ${float_instantiations})
+  target_link_libraries(core_headers_no_exceptions PRIVATE geoflight::core)
+  target_compile_options(core_headers_no_exceptions PRIVATE ${core_header_flags} -O0)
+  list(LENGTH core_headers n_core_headers)
+  # The test rebuilds the target (a no-op when the build is current), so that ctest -L core
+  # reports a header that stopped compiling.
+  add_test(NAME core_headers_no_exceptions
+    COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target core_headers_no_exceptions)
+  set_tests_properties(core_headers_no_exceptions PROPERTIES LABELS core)
+  string(JOIN " " core_header_flags_text ${core_header_flags})
+  message(STATUS "${n_core_headers} core headers, each compiled alone with ${core_header_flags_text}")
+endif()
 geoflight_test_suite(world geoflight::world)
 # test_map.cpp compares the map's octree with octomap's own updates of the same scans.
 target_link_libraries(test_world PRIVATE octomap octomath)

@@ -202,7 +202,7 @@ void bind_state(py::module_& m) {
   copyable(sp);
 
   m.def("ardrone", &model::ardrone, "the paper's ArDrone, X layout (REFERENCE.md section 1)");
-  m.def("plus_layout", &model::plus_layout, py::arg("base") = model::ardrone(),
+  m.def("plus_layout", &model::plus_layout, py::arg_v("base", model::ardrone(), "ardrone()"),
         "the '+' layout of eq. (4) with the base's body and rotor coefficients");
 }
 

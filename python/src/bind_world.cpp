@@ -189,7 +189,9 @@ std::unique_ptr<Flight> fly(const Scenario& sc, std::optional<double> duration_s
 }  // namespace
 
 void bind_world(py::module_& m) {
-  py::register_exception<ScenarioError>(m, "ScenarioError", PyExc_ValueError);
+  py::register_exception<ScenarioError>(m, "ScenarioError", PyExc_ValueError)
+      .attr("__doc__") = "A bad scenario file, override or set-up: the message is what uav_sim prints after "
+                         "'uav_sim: ' (file, line, column, key and what was expected). A ValueError.";
 
   using scenario::EstimatorSettings;
   using scenario::Mission;
