@@ -63,9 +63,16 @@ target_link_libraries(geoflight_world
           $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_include_directories(geoflight_world PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 # The installed tree knows where its data files are; the build tree uses the source's data/.
-target_compile_definitions(geoflight_world PRIVATE
-  GEOFLIGHT_SOURCE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  GEOFLIGHT_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/geoflight")
+# On the files that read them, so that the other objects do not depend on the prefix.
+set_source_files_properties(src/scenario/data_paths.cpp src/world/mesh_io.cpp PROPERTIES COMPILE_DEFINITIONS
+  "GEOFLIGHT_SOURCE_DATA_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/data\";GEOFLIGHT_INSTALL_DATA_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/geoflight\"")
+# The library is compiled twice by ./scripts/test.sh: by pip install . (the Python package)
+# and by the CMake build. Through ccache the second compile is a cache hit.
+option(GEOFLIGHT_CCACHE "Compile the world library through ccache" OFF)
+if(GEOFLIGHT_CCACHE)
+  find_program(GEOFLIGHT_CCACHE_PROGRAM ccache REQUIRED)
+  set_target_properties(geoflight_world PROPERTIES CXX_COMPILER_LAUNCHER ${GEOFLIGHT_CCACHE_PROGRAM})
+endif()
 
 # ---- apps ---------------------------------------------------------------------------------
 find_package(CLI11 REQUIRED)

@@ -33,13 +33,13 @@ geoflight_install_packages() {
   fi
 }
 
-# GEOFLIGHT_CCACHE=1 (test.sh sets it, with CCACHE_DIR in its build tree): compile through ccache,
-# so that the library objects the pip build made are not compiled again by the CMake build.
+# GEOFLIGHT_CCACHE=1 (test.sh sets it, with CCACHE_DIR in its build tree): the world library
+# through ccache, so that the objects the pip build made are not compiled again by CMake.
 # geoflight_build BUILD_DIR [extra cmake args...]
 geoflight_build() {
   local dir="$1"; shift
   cmake -S "$GEOFLIGHT_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" \
-    ${GEOFLIGHT_CCACHE:+-DCMAKE_CXX_COMPILER_LAUNCHER=ccache} "$@" >&2
+    ${GEOFLIGHT_CCACHE:+-DGEOFLIGHT_CCACHE=ON} "$@" >&2
   cmake --build "$dir" -j "${JOBS:-2}" >&2
 }
 
@@ -51,9 +51,9 @@ geoflight_python_env() {
   local venv="$1"
   [ -x "$venv/bin/python" ] || /usr/bin/python3 -m venv "$venv" >&2
   "$venv/bin/python" -m pip install -q --disable-pip-version-check "numpy<2" pandas pytest pybind11-stubgen==2.5.5 >&2
-  # The compiler and launcher of geoflight_build, so that its ccache serves the world library's
-  # objects to the main build (Python's sysconfig would name x86_64-linux-gnu-g++).
-  CXX="${CXX:-c++}" CMAKE_CXX_COMPILER_LAUNCHER="${GEOFLIGHT_CCACHE:+ccache}" \
+  # The compiler of geoflight_build (Python's sysconfig would name x86_64-linux-gnu-g++), so
+  # that with GEOFLIGHT_CCACHE the world library's objects are the main build's cache hits.
+  CXX="${CXX:-c++}" CMAKE_ARGS="${CMAKE_ARGS:-} ${GEOFLIGHT_CCACHE:+-DGEOFLIGHT_CCACHE=ON}" \
     CMAKE_BUILD_PARALLEL_LEVEL="${JOBS:-2}" "$venv/bin/python" -m pip install -q --disable-pip-version-check \
     "$GEOFLIGHT_ROOT" >&2
 }

@@ -11,6 +11,7 @@ geoflight_install_packages "${GEOFLIGHT_FIRMWARE_PACKAGES[@]}" "${GEOFLIGHT_PYTH
 build="${BUILD_DIR:-$GEOFLIGHT_ROOT/build}"
 venv="${VENV_DIR:-$build/venv}"
 rm -rf "$venv"
+export GEOFLIGHT_CCACHE=1 CCACHE_DIR="${CCACHE_DIR:-$build/ccache}"
 geoflight_python_env "$venv"
 geoflight_build "$build" -DGEOFLIGHT_PYTHON_TEST_INTERPRETER="$venv/bin/python"
 cd "$build"

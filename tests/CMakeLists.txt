@@ -1,7 +1,7 @@
 # One GoogleTest executable per folder under tests/ (core, world, ...): every test_*.cpp in
 # the folder is part of it, so adding a test never means editing this file.
 find_package(GTest REQUIRED)
-option(GEOFLIGHT_UNITY_TESTS "Compile the test executables in batches of files (unity build)" OFF)
+option(GEOFLIGHT_PCH_TESTS "Precompile the headers every test file includes" ON)
 include(GoogleTest)
 
 function(geoflight_test_suite name link)
@@ -10,11 +10,11 @@ function(geoflight_test_suite name link)
     return()
   endif()
   add_executable(test_${name} ${sources})
-  # Four test files a translation unit: Eigen and GoogleTest are parsed and instantiated once
-  # per batch, not once per file (6 core test files: 66 s apart, 42 s as one unit, measured
-  # 2026-12-17 on the 2-vCPU EPYC VM). A file's helpers live in an anonymous namespace named
-  # after the file's subject, so that batching cannot join two of them.
-  set_target_properties(test_${name} PROPERTIES UNITY_BUILD ${GEOFLIGHT_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 4)
+  # GoogleTest and Eigen parsed once per executable rather than once per test file (about 2 s
+  # of each file's compile, measured 2026-12-17 on the 2-vCPU EPYC VM).
+  if(GEOFLIGHT_PCH_TESTS)
+    target_precompile_headers(test_${name} PRIVATE <gtest/gtest.h> <Eigen/Dense> <vector> <string>)
+  endif()
   target_link_libraries(test_${name} PRIVATE ${link} GTest::gtest GTest::gtest_main geoflight_build_flags)
   target_compile_definitions(test_${name} PRIVATE
     GEOFLIGHT_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

@@ -24,23 +24,6 @@ namespace py = pybind11;
 
 namespace {
 
-/// A static check's result for Python: None when it passed, else "<where>: <field> <message>".
-py::object check_result(const ParamError& e) { return e ? py::object(py::str(describe(e))) : py::object(py::none()); }
-
-template <class T>
-void copyable(py::class_<T>& c) {
-  c.def("__copy__", [](const T& self) { return T(self); });
-  c.def("__deepcopy__", [](const T& self, py::dict) { return T(self); }, py::arg("memo"));
-}
-
-/// An Eigen member as a property: read as a writable NumPy view into the object (writing an
-/// element writes the field), set from any array or list of the right shape.
-template <class C, class T, class... Extra>
-void eigen_field(py::class_<C>& c, const char* name, T C::*pm, const Extra&... extra) {
-  c.def_property(
-      name, [pm](C& self) -> T& { return self.*pm; }, [pm](C& self, const T& v) { self.*pm = v; }, extra...);
-}
-
 /// A float from any Python number, or TypeError with `what`.
 double number(const py::handle& h, const char* what) {
   try {
@@ -96,7 +79,7 @@ void bind_allocation(py::module_& m) {
                std::to_string(a.speed_radps(1)) + ", " + std::to_string(a.speed_radps(2)) + ", " +
                std::to_string(a.speed_radps(3)) + "], saturated=" + (a.saturated() ? "True" : "False") + ")";
       });
-  eigen_field(r, "speed_radps", &AllocationResult::speed_radps,
+  def_eigen(r, "speed_radps", &AllocationResult::speed_radps,
               "commanded rotor speeds, rad/s, within each rotor's [speed_min, speed_max]");
   copyable(r);
 
@@ -148,14 +131,14 @@ void bind_controller(py::module_& m) {
                      "the command: u_T_N (N, along -z_b) and tau_Nm (N m, body FRD)")
       .def_readwrite("status", &ControllerOutput::status,
                      "bit set of the guards that acted (kStatus* module constants); kStatusOk = 0");
-  eigen_field(o, "e_p", &ControllerOutput::e_p, "position error p - p_d, eq. (9), world NED, m (before saturation)");
-  eigen_field(o, "e_v", &ControllerOutput::e_v, "velocity error v - v_d, eq. (9), world NED, m/s");
-  eigen_field(o, "e_R", &ControllerOutput::e_R, "attitude error, eq. (10), body frame, dimensionless");
-  eigen_field(o, "e_omega", &ControllerOutput::e_omega, "angular velocity error, eq. (10), body frame, rad/s");
-  eigen_field(o, "F_d", &ControllerOutput::F_d, "desired thrust vector -A, world NED, N");
-  eigen_field(o, "R_d", &ControllerOutput::R_d, "desired attitude, eq. (8): desired body (FRD) to world (NED)");
-  eigen_field(o, "omega_d", &ControllerOutput::omega_d, "desired body rates, in the R_d frame, rad/s");
-  eigen_field(o, "omega_dot_d", &ControllerOutput::omega_dot_d,
+  def_eigen(o, "e_p", &ControllerOutput::e_p, "position error p - p_d, eq. (9), world NED, m (before saturation)");
+  def_eigen(o, "e_v", &ControllerOutput::e_v, "velocity error v - v_d, eq. (9), world NED, m/s");
+  def_eigen(o, "e_R", &ControllerOutput::e_R, "attitude error, eq. (10), body frame, dimensionless");
+  def_eigen(o, "e_omega", &ControllerOutput::e_omega, "angular velocity error, eq. (10), body frame, rad/s");
+  def_eigen(o, "F_d", &ControllerOutput::F_d, "desired thrust vector -A, world NED, N");
+  def_eigen(o, "R_d", &ControllerOutput::R_d, "desired attitude, eq. (8): desired body (FRD) to world (NED)");
+  def_eigen(o, "omega_d", &ControllerOutput::omega_d, "desired body rates, in the R_d frame, rad/s");
+  def_eigen(o, "omega_dot_d", &ControllerOutput::omega_dot_d,
               "desired body angular acceleration, in the R_d frame, rad/s^2");
   copyable(o);
 

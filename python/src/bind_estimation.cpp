@@ -23,22 +23,6 @@ using estimation::EstimatorGains;
 using estimation::kMaxEstimatorOrder;
 using estimation::PolyCoefficients;
 
-py::object check_result(const ParamError& e) { return e ? py::object(py::str(describe(e))) : py::object(py::none()); }
-
-template <class T>
-void copyable(py::class_<T>& c) {
-  c.def("__copy__", [](const T& self) { return T(self); });
-  c.def("__deepcopy__", [](const T& self, py::dict) { return T(self); }, py::arg("memo"));
-}
-
-/// An Eigen member as a property: read as a writable NumPy view into the object (writing an
-/// element writes the field), set from any array or list of the right shape.
-template <class C, class T, class... Extra>
-void eigen_field(py::class_<C>& c, const char* name, T C::*pm, const Extra&... extra) {
-  c.def_property(
-      name, [pm](C& self) -> T& { return self.*pm; }, [pm](C& self, const T& v) { self.*pm = v; }, extra...);
-}
-
 /// Up to kMaxEstimatorOrder values, the rest zero: the C++ arrays are fixed at that size, while
 /// a user gives K_1..K_r (or c_0..c_{r-1}) for the order r at hand.
 std::array<double, kMaxEstimatorOrder> padded(const std::vector<double>& v, const char* field) {
@@ -108,7 +92,7 @@ void bind_wrench_estimator(py::module_& m) {
           "check", [](const WrenchEstimatorParams& self) { return check_result(self.check()); },
           "None when valid, else the first offending field and what was expected")
       .def("validate", &WrenchEstimatorParams::validate, "raises ValueError naming the first offending field");
-  eigen_field(p, "inertia_kgm2", &WrenchEstimatorParams::inertia_kgm2, "I_b, 3x3, body frame (FRD), kg m^2");
+  def_eigen(p, "inertia_kgm2", &WrenchEstimatorParams::inertia_kgm2, "I_b, 3x3, body frame (FRD), kg m^2");
   copyable(p);
 
   py::class_<WrenchEstimatorInput> in(m, "WrenchEstimatorInput",
@@ -132,10 +116,10 @@ void bind_wrench_estimator(py::module_& m) {
       "The sample of a state x (RigidBodyState: its v, omega and R) and the command held over the step "
       "that ended there (a Wrench, e.g. AllocationResult.achieved or Allocator.wrench_from_speeds of the "
       "rotor speeds), in one call");
-  eigen_field(in, "velocity_world_mps", &WrenchEstimatorInput::velocity_world_mps, "v, world NED, m/s");
-  eigen_field(in, "omega_body_radps", &WrenchEstimatorInput::omega_body_radps, "omega, body FRD, rad/s");
-  eigen_field(in, "R_body_to_world", &WrenchEstimatorInput::R_body_to_world, "R: body FRD to world NED");
-  eigen_field(in, "torque_body_Nm", &WrenchEstimatorInput::torque_body_Nm,
+  def_eigen(in, "velocity_world_mps", &WrenchEstimatorInput::velocity_world_mps, "v, world NED, m/s");
+  def_eigen(in, "omega_body_radps", &WrenchEstimatorInput::omega_body_radps, "omega, body FRD, rad/s");
+  def_eigen(in, "R_body_to_world", &WrenchEstimatorInput::R_body_to_world, "R: body FRD to world NED");
+  def_eigen(in, "torque_body_Nm", &WrenchEstimatorInput::torque_body_Nm,
               "tau (N m, body FRD) held over the step that ends at this sample");
   copyable(in);
 

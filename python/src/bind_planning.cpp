@@ -18,22 +18,6 @@ namespace py = pybind11;
 
 namespace {
 
-py::object check_result(const ParamError& e) { return e ? py::object(py::str(describe(e))) : py::object(py::none()); }
-
-template <class T>
-void copyable(py::class_<T>& c) {
-  c.def("__copy__", [](const T& self) { return T(self); });
-  c.def("__deepcopy__", [](const T& self, py::dict) { return T(self); }, py::arg("memo"));
-}
-
-/// An Eigen member as a property: read as a writable NumPy view into the object (writing an
-/// element writes the field), set from any array or list of the right shape.
-template <class C, class T, class... Extra>
-void eigen_field(py::class_<C>& c, const char* name, T C::*pm, const Extra&... extra) {
-  c.def_property(
-      name, [pm](C& self) -> T& { return self.*pm; }, [pm](C& self, const T& v) { self.*pm = v; }, extra...);
-}
-
 /// Points from an (N, 3) array or a sequence of 3-vectors (the conversion only; no maths).
 std::vector<Eigen::Vector3d> to_points(const py::handle& obj, const char* field) {
   if (py::isinstance<py::array>(obj)) {
@@ -141,7 +125,7 @@ void bind_apf(py::module_& m) {
       .def_readwrite("eta_m", &ObstacleInfluence::eta_m, "eta_i: clearance from the vehicle to the obstacle, m")
       .def_readwrite("inside", &ObstacleInfluence::inside, "the vehicle's centre is inside the obstacle")
       .def_readwrite("params", &ObstacleInfluence::params, "this obstacle's RepulsiveParams");
-  eigen_field(o, "nearest_m", &ObstacleInfluence::nearest_m, "q_obs: nearest point on the obstacle, world NED, m");
+  def_eigen(o, "nearest_m", &ObstacleInfluence::nearest_m, "q_obs: nearest point on the obstacle, world NED, m");
   copyable(o);
 
   py::class_<ApfForce> f(m, "ApfForce", "The terms of the total force, eq. (22) (world NED).");
@@ -149,9 +133,9 @@ void bind_apf(py::module_& m) {
       .def_readwrite("min_eta_m", &ApfForce::min_eta_m, "smallest clearance in range, m (+inf if none)")
       .def_readwrite("inside", &ApfForce::inside, "the vehicle's centre is inside some obstacle")
       .def_readwrite("obstacles_in_range", &ApfForce::obstacles_in_range, "obstacles (or surface points) in range");
-  eigen_field(f, "attractive", &ApfForce::attractive, "f_a or f_b of eq. (18)");
-  eigen_field(f, "repulsive", &ApfForce::repulsive, "sum over i of f_r_i, eq. (20)");
-  eigen_field(f, "total", &ApfForce::total, "F_total, eq. (22)");
+  def_eigen(f, "attractive", &ApfForce::attractive, "f_a or f_b of eq. (18)");
+  def_eigen(f, "repulsive", &ApfForce::repulsive, "sum over i of f_r_i, eq. (20)");
+  def_eigen(f, "total", &ApfForce::total, "F_total, eq. (22)");
   copyable(f);
 
   py::class_<SurfacePointSource> sps(

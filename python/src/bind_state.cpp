@@ -19,12 +19,6 @@ namespace py = pybind11;
 
 namespace {
 
-template <class T>
-void copyable(py::class_<T>& c) {
-  c.def("__copy__", [](const T& self) { return T(self); });
-  c.def("__deepcopy__", [](const T& self, py::dict) { return T(self); }, py::arg("memo"));
-}
-
 std::string vec(const Eigen::Ref<const Eigen::VectorXd>& v) {
   std::ostringstream s;
   s << "[";
@@ -148,11 +142,7 @@ void bind_state(py::module_& m) {
           },
           "the four rotors (elements write through)")
       .def(
-          "check",
-          [](const QuadrotorParams& p) -> py::object {
-            const ParamError e = p.check();
-            return e ? py::object(py::str(describe(e))) : py::object(py::none());
-          },
+          "check", [](const QuadrotorParams& p) { return check_result(p.check()); },
           "None when valid, else the first offending field and what was expected")
       .def("validate", &QuadrotorParams::validate, "raises ValueError naming the first offending field")
       .def("allocation_matrix", [](const QuadrotorParams& p) { return model::allocation_matrix(p); },
@@ -185,11 +175,7 @@ void bind_state(py::module_& m) {
       .def_readwrite("thrust_min_N", &ControllerParams::thrust_min_N, "0 = from the rotors")
       .def_readwrite("thrust_max_N", &ControllerParams::thrust_max_N, "0 = from the rotors, inf = no guard")
       .def(
-          "check",
-          [](const ControllerParams& p) -> py::object {
-            const ParamError e = p.check();
-            return e ? py::object(py::str(describe(e))) : py::object(py::none());
-          },
+          "check", [](const ControllerParams& p) { return check_result(p.check()); },
           "None when valid, else the first offending field and what was expected")
       .def("validate", &ControllerParams::validate);
   def_eigen(c, "torque_max_Nm", &ControllerParams::torque_max_Nm, "body x, y, z; 0 = from the rotors");
