@@ -5,6 +5,7 @@ import copy
 import json
 import math
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -203,7 +204,12 @@ def test_a_bad_file_raises_uav_sims_message(uav_sim, tmp_path, case):
     def load_and_fly():
         geoflight.load_scenario(str(path)).run()
 
-    assert python_error(load_and_fly) == expected
+    got = python_error(load_and_fly)
+    if case == "missing mesh":
+        # The places tried end with each program's own install directory (uav_sim's prefix,
+        # the wheel's build prefix); the rest of the message is the same.
+        got, expected = (re.sub(r", '[^']*/share/geoflight/no_such_mesh\.obj'", "", m) for m in (got, expected))
+    assert got == expected
     assert str(path) in expected
 
 
