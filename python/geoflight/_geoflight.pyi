@@ -4,7 +4,7 @@ geoflight: SO(3) geometric control, momentum-based estimation and APF obstacle a
 from __future__ import annotations
 import numpy
 import typing
-__all__: list[str] = ['AllocationResult', 'Allocator', 'ApfForce', 'ApfParams', 'AttractiveParams', 'ControllerOutput', 'ControllerParams', 'EstimatorSettings', 'EstimatorStatus', 'ExternalWrench', 'FlatReference', 'FlightResult', 'GeometricController', 'GeometricGains', 'MassEstimator', 'MassEstimatorParams', 'MinJerkTrajectory', 'Mission', 'ObstacleInfluence', 'QuadrotorParams', 'QuadrotorSim', 'RepulsiveParams', 'RigidBodyState', 'Rotor', 'Scenario', 'ScenarioError', 'SimParams', 'SurfacePointSource', 'TimedWaypoint', 'Wrench', 'WrenchEstimator', 'WrenchEstimatorInput', 'WrenchEstimatorParams', 'accepted_keys', 'ardrone', 'attractive_force', 'attractive_potential', 'attractive_potential_conic', 'attractive_potential_quadratic', 'butterworth_coefficients', 'butterworth_gains', 'coefficients_from_gains', 'data_directory', 'discretise_cylinder_surface', 'gains_from_coefficients', 'is_hurwitz', 'kDefaultEtaMin_m', 'kMaxEstimatorOrder', 'kStatusHeadingSingular', 'kStatusNonfiniteReference', 'kStatusNonfiniteState', 'kStatusOk', 'kStatusPositionErrorSaturated', 'kStatusThrustClamped', 'kStatusTiltLimited', 'kStatusVelocityErrorSaturated', 'load_scenario', 'parse_scenario', 'plus_layout', 'repulsive_force', 'repulsive_magnitude', 'repulsive_potential', 'run', 'total_force']
+__all__: list[str] = ['AllocationResult', 'Allocator', 'ApfForce', 'ApfParams', 'AttractiveParams', 'ControllerOutput', 'ControllerParams', 'DynamicApfParams', 'EstimatorSettings', 'EstimatorStatus', 'ExternalWrench', 'FlatReference', 'FlightEnvelopeParams', 'FlightResult', 'GeometricController', 'GeometricGains', 'LidarParams', 'MassEstimator', 'MassEstimatorParams', 'MinJerkTrajectory', 'Mission', 'ObstacleInfluence', 'OccupancyMapParams', 'OfflinePlannerParams', 'OnlineApfParams', 'OnlineSettings', 'QuadrotorParams', 'QuadrotorSim', 'RepulsiveParams', 'RigidBodyState', 'Rotor', 'Scenario', 'ScenarioError', 'SimParams', 'SurfacePointSource', 'TimedWaypoint', 'Wrench', 'WrenchEstimator', 'WrenchEstimatorInput', 'WrenchEstimatorParams', 'accepted_keys', 'ardrone', 'attractive_force', 'attractive_potential', 'attractive_potential_conic', 'attractive_potential_quadratic', 'butterworth_coefficients', 'butterworth_gains', 'coefficients_from_gains', 'data_directory', 'discretise_cylinder_surface', 'gains_from_coefficients', 'is_hurwitz', 'kDefaultEtaMin_m', 'kMaxEstimatorOrder', 'kStatusHeadingSingular', 'kStatusNonfiniteReference', 'kStatusNonfiniteState', 'kStatusOk', 'kStatusPositionErrorSaturated', 'kStatusThrustClamped', 'kStatusTiltLimited', 'kStatusVelocityErrorSaturated', 'load_scenario', 'parse_scenario', 'plus_layout', 'repulsive_force', 'repulsive_magnitude', 'repulsive_potential', 'run', 'total_force']
 class AllocationResult:
     """
     What Allocator.allocate computed: rotor speeds within their limits, the wrench they produce and what could not be allocated.
@@ -416,6 +416,25 @@ class ControllerParams:
     @torque_max_Nm.setter
     def torque_max_Nm(self, arg1: numpy.ndarray[numpy.float64[3, 1]]) -> None:
         ...
+class DynamicApfParams:
+    """
+    apf_dynamic and apf_online: the APF stepped in the loop.
+    """
+    goal_tolerance_m: float
+    max_speed_mps: float
+    max_time_s: float
+    def __copy__(self) -> DynamicApfParams:
+        ...
+    def __deepcopy__(self, memo: dict) -> DynamicApfParams:
+        ...
+    @property
+    def apf(self) -> ApfParams:
+        """
+        the APF laws' parameters (eqs. 14-22)
+        """
+    @apf.setter
+    def apf(self, arg0: ApfParams) -> None:
+        ...
 class EstimatorSettings:
     """
     The scenario's estimator section (eqs. 23-27).
@@ -594,6 +613,41 @@ class FlatReference:
     @yaw_rate.setter
     def yaw_rate(self, arg0: float) -> None:
         ...
+class FlightEnvelopeParams:
+    """
+    What the references may ask of the vehicle.
+    """
+    max_tilt_rad: float
+    thrust_fraction: float
+    torque_fraction: float
+    def __copy__(self) -> FlightEnvelopeParams:
+        ...
+    def __deepcopy__(self, memo: dict) -> FlightEnvelopeParams:
+        ...
+    @property
+    def max_acceleration_mps2(self) -> float:
+        """
+        0: derived
+        """
+    @max_acceleration_mps2.setter
+    def max_acceleration_mps2(self, arg0: float) -> None:
+        ...
+    @property
+    def max_jerk_mps3(self) -> float:
+        """
+        0: derived
+        """
+    @max_jerk_mps3.setter
+    def max_jerk_mps3(self, arg0: float) -> None:
+        ...
+    @property
+    def max_snap_mps4(self) -> float:
+        """
+        0: derived
+        """
+    @max_snap_mps4.setter
+    def max_snap_mps4(self, arg0: float) -> None:
+        ...
 class FlightResult:
     """
     One flight's results, as uav_sim writes them.
@@ -744,6 +798,66 @@ class GeometricGains:
     @K_v.setter
     def K_v(self, arg1: numpy.ndarray[numpy.float64[3, 1]]) -> None:
         ...
+class LidarParams:
+    """
+    A ray-cast lidar (the paper's Table VII by default).
+    """
+    azimuth_max_rad: float
+    azimuth_min_rad: float
+    beams_per_layer: int
+    seed: int
+    def __copy__(self) -> LidarParams:
+        ...
+    def __deepcopy__(self, memo: dict) -> LidarParams:
+        ...
+    @property
+    def layer_elevations_rad(self) -> list[float]:
+        """
+        a list, copied
+        """
+    @layer_elevations_rad.setter
+    def layer_elevations_rad(self, arg0: list[float]) -> None:
+        ...
+    @property
+    def noise_sigma_m(self) -> float:
+        """
+        Gaussian range noise; 0 disables
+        """
+    @noise_sigma_m.setter
+    def noise_sigma_m(self, arg0: float) -> None:
+        ...
+    @property
+    def range_max_m(self) -> float:
+        """
+        farther returns are dropped
+        """
+    @range_max_m.setter
+    def range_max_m(self, arg0: float) -> None:
+        ...
+    @property
+    def range_min_m(self) -> float:
+        """
+        closer returns are dropped
+        """
+    @range_min_m.setter
+    def range_min_m(self, arg0: float) -> None:
+        ...
+    @property
+    def rate_hz(self) -> float:
+        """
+        scan rate, Hz
+        """
+    @rate_hz.setter
+    def rate_hz(self, arg0: float) -> None:
+        ...
+    @property
+    def resolution_m(self) -> float:
+        """
+        range rounding; 0 disables
+        """
+    @resolution_m.setter
+    def resolution_m(self, arg0: float) -> None:
+        ...
 class MassEstimator:
     """
     Online mass estimate from the estimated external force, eq. (27): m_real = m + f_ez / g (NED: f_ez > 0 for a heavier vehicle), reported once it has settled within a window.
@@ -878,12 +992,44 @@ class Mission:
     waypoint_spacing_s: float
     yaw_rad: float
     @property
+    def dynamic(self) -> DynamicApfParams:
+        """
+        apf_dynamic's and apf_online's planner
+        """
+    @dynamic.setter
+    def dynamic(self, arg0: DynamicApfParams) -> None:
+        ...
+    @property
     def goals(self) -> list[numpy.ndarray[numpy.float64[3, 1]]]:
         """
         APF missions: the goals in order, m (a list, copied)
         """
     @goals.setter
     def goals(self, arg0: list[numpy.ndarray[numpy.float64[3, 1]]]) -> None:
+        ...
+    @property
+    def limits(self) -> FlightEnvelopeParams:
+        """
+        mission.limits
+        """
+    @limits.setter
+    def limits(self, arg0: FlightEnvelopeParams) -> None:
+        ...
+    @property
+    def offline(self) -> OfflinePlannerParams:
+        """
+        apf_offline's planner
+        """
+    @offline.setter
+    def offline(self, arg0: OfflinePlannerParams) -> None:
+        ...
+    @property
+    def online(self) -> OnlineSettings:
+        """
+        apf_online's lidar, map and repulsion
+        """
+    @online.setter
+    def online(self, arg0: OnlineSettings) -> None:
         ...
     @property
     def type(self) -> str:
@@ -950,6 +1096,132 @@ class ObstacleInfluence:
         """
     @params.setter
     def params(self, arg0: RepulsiveParams) -> None:
+        ...
+class OccupancyMapParams:
+    """
+    The OctoMap built in flight from the lidar.
+    """
+    clamp_max: float
+    clamp_min: float
+    clear_along_no_returns: bool
+    clear_stop_short_m: float
+    ground_clearance_m: float
+    insert_max_range_m: float
+    occupancy_threshold: float
+    prob_hit: float
+    prob_miss: float
+    reject_ground: bool
+    def __copy__(self) -> OccupancyMapParams:
+        ...
+    def __deepcopy__(self, memo: dict) -> OccupancyMapParams:
+        ...
+    @property
+    def clear_every_n_scans(self) -> int:
+        """
+        0 never clears
+        """
+    @clear_every_n_scans.setter
+    def clear_every_n_scans(self, arg0: int) -> None:
+        ...
+    @property
+    def clear_range_m(self) -> float:
+        """
+        free space is cleared this far
+        """
+    @clear_range_m.setter
+    def clear_range_m(self, arg0: float) -> None:
+        ...
+    @property
+    def resolution_m(self) -> float:
+        """
+        voxel edge, m
+        """
+    @resolution_m.setter
+    def resolution_m(self, arg0: float) -> None:
+        ...
+class OfflinePlannerParams:
+    """
+    apf_offline: the APF path planned before the flight.
+    """
+    escape: bool
+    goal_tolerance_m: float
+    max_iterations: int
+    max_time_s: float
+    def __copy__(self) -> OfflinePlannerParams:
+        ...
+    def __deepcopy__(self, memo: dict) -> OfflinePlannerParams:
+        ...
+    @property
+    def apf(self) -> ApfParams:
+        """
+        the APF laws' parameters (eqs. 14-22)
+        """
+    @apf.setter
+    def apf(self, arg0: ApfParams) -> None:
+        ...
+class OnlineApfParams:
+    """
+    The repulsion of section VII-B from the map's voxels.
+    """
+    eta_min_m: float
+    max_force: float
+    max_rate_per_s: float
+    vehicle_radius_m: float
+    def __copy__(self) -> OnlineApfParams:
+        ...
+    def __deepcopy__(self, memo: dict) -> OnlineApfParams:
+        ...
+    @property
+    def mode(self) -> str:
+        """
+        how the voxels' forces are combined (the names of the scenario key apf.mode)
+        """
+    @mode.setter
+    def mode(self, arg1: str) -> None:
+        ...
+    @property
+    def repulsive(self) -> RepulsiveParams:
+        """
+        k_r, eta_0, gamma for every voxel
+        """
+    @repulsive.setter
+    def repulsive(self, arg0: RepulsiveParams) -> None:
+        ...
+    @property
+    def smoothing_time_constant_s(self) -> float:
+        """
+        0: off
+        """
+    @smoothing_time_constant_s.setter
+    def smoothing_time_constant_s(self, arg0: float) -> None:
+        ...
+class OnlineSettings:
+    """
+    apf_online missions: the sensors, the map and the repulsion.
+    """
+    altimeter_params: LidarParams
+    apf: OnlineApfParams
+    lidar: LidarParams
+    map: OccupancyMapParams
+    def __copy__(self) -> OnlineSettings:
+        ...
+    def __deepcopy__(self, memo: dict) -> OnlineSettings:
+        ...
+    @property
+    def altimeter(self) -> bool:
+        """
+        the downward altimeter's returns enter the map
+        """
+    @altimeter.setter
+    def altimeter(self, arg0: bool) -> None:
+        ...
+    @property
+    def escape(self) -> bool:
+        """
+        the local-minimum escape (beyond the paper)
+        """
+    @escape.setter
+    def escape(self, arg0: bool) -> None:
         ...
 class QuadrotorParams:
     """

@@ -80,7 +80,7 @@ void bind_allocation(py::module_& m) {
                std::to_string(a.speed_radps(3)) + "], saturated=" + (a.saturated() ? "True" : "False") + ")";
       });
   def_eigen(r, "speed_radps", &AllocationResult::speed_radps,
-              "commanded rotor speeds, rad/s, within each rotor's [speed_min, speed_max]");
+            "commanded rotor speeds, rad/s, within each rotor's [speed_min, speed_max]");
   copyable(r);
 
   py::class_<Allocator> a(m, "Allocator",
@@ -139,7 +139,7 @@ void bind_controller(py::module_& m) {
   def_eigen(o, "R_d", &ControllerOutput::R_d, "desired attitude, eq. (8): desired body (FRD) to world (NED)");
   def_eigen(o, "omega_d", &ControllerOutput::omega_d, "desired body rates, in the R_d frame, rad/s");
   def_eigen(o, "omega_dot_d", &ControllerOutput::omega_dot_d,
-              "desired body angular acceleration, in the R_d frame, rad/s^2");
+            "desired body angular acceleration, in the R_d frame, rad/s^2");
   copyable(o);
 
   py::class_<GeometricController> c(

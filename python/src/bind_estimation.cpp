@@ -120,7 +120,7 @@ void bind_wrench_estimator(py::module_& m) {
   def_eigen(in, "omega_body_radps", &WrenchEstimatorInput::omega_body_radps, "omega, body FRD, rad/s");
   def_eigen(in, "R_body_to_world", &WrenchEstimatorInput::R_body_to_world, "R: body FRD to world NED");
   def_eigen(in, "torque_body_Nm", &WrenchEstimatorInput::torque_body_Nm,
-              "tau (N m, body FRD) held over the step that ends at this sample");
+            "tau (N m, body FRD) held over the step that ends at this sample");
   copyable(in);
 
   py::enum_<EstimatorStatus>(m, "EstimatorStatus", "What the wrench estimator did with the last sample.")

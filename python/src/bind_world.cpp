@@ -205,6 +205,95 @@ void bind_world(py::module_& m) {
       .def_readwrite("yaw_rad", &TimedWaypoint::yaw_rad);
   def_eigen(wp, "position_m", &TimedWaypoint::position_m, "m, NED");
 
+  // The sections a planner study tunes: the lidar, the map, the online repulsion, the APF
+  // planners' parameters and the reference limits. Field names are the C++ ones.
+  using sensors::LidarParams;
+  py::class_<LidarParams> lp(m, "LidarParams", "A ray-cast lidar (the paper's Table VII by default).");
+  lp.def_readwrite("rate_hz", &LidarParams::rate_hz, "scan rate, Hz")
+      .def_readwrite("beams_per_layer", &LidarParams::beams_per_layer)
+      .def_readwrite("azimuth_min_rad", &LidarParams::azimuth_min_rad)
+      .def_readwrite("azimuth_max_rad", &LidarParams::azimuth_max_rad)
+      .def_readwrite("layer_elevations_rad", &LidarParams::layer_elevations_rad, "a list, copied")
+      .def_readwrite("range_min_m", &LidarParams::range_min_m, "closer returns are dropped")
+      .def_readwrite("range_max_m", &LidarParams::range_max_m, "farther returns are dropped")
+      .def_readwrite("resolution_m", &LidarParams::resolution_m, "range rounding; 0 disables")
+      .def_readwrite("noise_sigma_m", &LidarParams::noise_sigma_m, "Gaussian range noise; 0 disables")
+      .def_readwrite("seed", &LidarParams::seed);
+  copyable(lp);
+
+  using mapping::OccupancyMapParams;
+  py::class_<OccupancyMapParams> mp(m, "OccupancyMapParams", "The OctoMap built in flight from the lidar.");
+  mp.def_readwrite("resolution_m", &OccupancyMapParams::resolution_m, "voxel edge, m")
+      .def_readwrite("insert_max_range_m", &OccupancyMapParams::insert_max_range_m)
+      .def_readwrite("clear_range_m", &OccupancyMapParams::clear_range_m, "free space is cleared this far")
+      .def_readwrite("clear_every_n_scans", &OccupancyMapParams::clear_every_n_scans, "0 never clears")
+      .def_readwrite("clear_stop_short_m", &OccupancyMapParams::clear_stop_short_m)
+      .def_readwrite("clear_along_no_returns", &OccupancyMapParams::clear_along_no_returns)
+      .def_readwrite("reject_ground", &OccupancyMapParams::reject_ground)
+      .def_readwrite("ground_clearance_m", &OccupancyMapParams::ground_clearance_m)
+      .def_readwrite("prob_hit", &OccupancyMapParams::prob_hit)
+      .def_readwrite("prob_miss", &OccupancyMapParams::prob_miss)
+      .def_readwrite("clamp_min", &OccupancyMapParams::clamp_min)
+      .def_readwrite("clamp_max", &OccupancyMapParams::clamp_max)
+      .def_readwrite("occupancy_threshold", &OccupancyMapParams::occupancy_threshold);
+  copyable(mp);
+
+  using mapping::OnlineApfParams;
+  py::class_<OnlineApfParams> oa(m, "OnlineApfParams", "The repulsion of section VII-B from the map's voxels.");
+  oa.def_readwrite("repulsive", &OnlineApfParams::repulsive, "k_r, eta_0, gamma for every voxel")
+      .def_readwrite("vehicle_radius_m", &OnlineApfParams::vehicle_radius_m)
+      .def_property(
+          "mode", [](const OnlineApfParams& a) { return std::string(mapping::to_string(a.mode)); },
+          [](OnlineApfParams& a, const std::string& s) {
+            for (auto k : {mapping::OnlineRepulsionMode::kPointSum, mapping::OnlineRepulsionMode::kAreaWeighted,
+                           mapping::OnlineRepulsionMode::kNormalisedSum, mapping::OnlineRepulsionMode::kNearest})
+              if (s == mapping::to_string(k)) return void(a.mode = k);
+            throw py::value_error("mode: unknown repulsion mode '" + s + "'");
+          },
+          "how the voxels' forces are combined (the names of the scenario key apf.mode)")
+      .def_readwrite("eta_min_m", &OnlineApfParams::eta_min_m)
+      .def_readwrite("smoothing_time_constant_s", &OnlineApfParams::smoothing_time_constant_s, "0: off")
+      .def_readwrite("max_rate_per_s", &OnlineApfParams::max_rate_per_s)
+      .def_readwrite("max_force", &OnlineApfParams::max_force);
+  copyable(oa);
+
+  using scenario::OnlineSettings;
+  py::class_<OnlineSettings> on(m, "OnlineSettings", "apf_online missions: the sensors, the map and the repulsion.");
+  on.def_readwrite("lidar", &OnlineSettings::lidar)
+      .def_readwrite("altimeter", &OnlineSettings::altimeter, "the downward altimeter's returns enter the map")
+      .def_readwrite("altimeter_params", &OnlineSettings::altimeter_params)
+      .def_readwrite("map", &OnlineSettings::map)
+      .def_readwrite("apf", &OnlineSettings::apf)
+      .def_readwrite("escape", &OnlineSettings::escape, "the local-minimum escape (beyond the paper)");
+  copyable(on);
+
+  using planning::DynamicApfParams;
+  py::class_<DynamicApfParams> dp(m, "DynamicApfParams", "apf_dynamic and apf_online: the APF stepped in the loop.");
+  dp.def_readwrite("apf", &DynamicApfParams::apf, "the APF laws' parameters (eqs. 14-22)")
+      .def_readwrite("goal_tolerance_m", &DynamicApfParams::goal_tolerance_m)
+      .def_readwrite("max_speed_mps", &DynamicApfParams::max_speed_mps)
+      .def_readwrite("max_time_s", &DynamicApfParams::max_time_s);
+  copyable(dp);
+
+  using planning::OfflinePlannerParams;
+  py::class_<OfflinePlannerParams> op(m, "OfflinePlannerParams", "apf_offline: the APF path planned before the flight.");
+  op.def_readwrite("apf", &OfflinePlannerParams::apf, "the APF laws' parameters (eqs. 14-22)")
+      .def_readwrite("goal_tolerance_m", &OfflinePlannerParams::goal_tolerance_m)
+      .def_readwrite("max_iterations", &OfflinePlannerParams::max_iterations)
+      .def_readwrite("max_time_s", &OfflinePlannerParams::max_time_s)
+      .def_readwrite("escape", &OfflinePlannerParams::escape);
+  copyable(op);
+
+  using model::FlightEnvelopeParams;
+  py::class_<FlightEnvelopeParams> fe(m, "FlightEnvelopeParams", "What the references may ask of the vehicle.");
+  fe.def_readwrite("thrust_fraction", &FlightEnvelopeParams::thrust_fraction)
+      .def_readwrite("torque_fraction", &FlightEnvelopeParams::torque_fraction)
+      .def_readwrite("max_tilt_rad", &FlightEnvelopeParams::max_tilt_rad)
+      .def_readwrite("max_acceleration_mps2", &FlightEnvelopeParams::max_acceleration_mps2, "0: derived")
+      .def_readwrite("max_jerk_mps3", &FlightEnvelopeParams::max_jerk_mps3, "0: derived")
+      .def_readwrite("max_snap_mps4", &FlightEnvelopeParams::max_snap_mps4, "0: derived");
+  copyable(fe);
+
   py::class_<Mission>(m, "Mission", "The scenario's mission section (see docs/scenario_reference.md).")
       .def_property(
           "type", [](const Mission& x) { return std::string(kind_name(x.kind)); },
@@ -219,6 +308,10 @@ void bind_world(py::module_& m) {
       .def_readwrite("planner_rate_hz", &Mission::planner_rate_hz)
       .def_readwrite("waypoint_spacing_s", &Mission::waypoint_spacing_s)
       .def_readwrite("limits_enabled", &Mission::limits_enabled)
+      .def_readwrite("limits", &Mission::limits, "mission.limits")
+      .def_readwrite("offline", &Mission::offline, "apf_offline's planner")
+      .def_readwrite("dynamic", &Mission::dynamic, "apf_dynamic's and apf_online's planner")
+      .def_readwrite("online", &Mission::online, "apf_online's lidar, map and repulsion")
       .def_readwrite("all_points", &Mission::all_points)
       .def_readwrite("all_points_spacing_m", &Mission::all_points_spacing_m);
 

@@ -130,6 +130,24 @@ def test_attributes_read_and_write_the_scenario():
     assert sc.duration_s == 3.0
 
 
+@pytest.mark.parametrize("name,key,attribute,value", [
+    ("dynamic_apf.yaml", "mission.apf.k_a", "mission.dynamic.apf.attractive.k_a", 1.2),
+    ("gazebo_online.yaml", "mission.online.mode", "mission.online.apf.mode", "point_sum"),
+    ("gazebo_online.yaml", "lidar.rate_hz", "mission.online.lidar.rate_hz", 20.0),
+    ("gazebo_online.yaml", "map.clear_range_m", "mission.online.map.clear_range_m", 4.0),
+])
+def test_an_attribute_set_flies_as_the_same_override(name, key, attribute, value):
+    by_override = geoflight.load_scenario(name, {key: value, "simulator.duration_s": 3})
+    by_attribute = geoflight.load_scenario(name, {"simulator.duration_s": 3})
+    *path, last = attribute.split(".")
+    section = by_attribute
+    for part in path:
+        section = getattr(section, part)
+    assert getattr(section, last) != value
+    setattr(section, last, value)
+    assert by_attribute.run().log_csv == by_override.run().log_csv
+
+
 def test_a_changed_attribute_is_checked_when_the_flight_is_set_up():
     sc = geoflight.load_scenario("free_flight.yaml")
     sc.vehicle.mass_kg = -1.0
