@@ -20,7 +20,7 @@ import numpy as np
 import geoflight as gf
 
 N = 20000
-REPEATS = 5
+REPEATS = 7
 
 
 def setup():
@@ -57,7 +57,7 @@ def loop_fields(n):
     return elapsed / n * 1e6, sim.state()
 
 
-def median_us(fn):
+def times_us(fn):
     fn(2000)  # warm-up
     times = []
     for _ in range(REPEATS):
@@ -65,12 +65,15 @@ def median_us(fn):
         if not (np.all(np.isfinite(x.p)) and abs(x.p[2] + 5.0) < 0.5):
             raise SystemExit("bench_core_step: the loop did not hold its altitude")
         times.append(us)
-    return statistics.median(times)
+    return times
 
 
 def main():
-    print(f"python_step_us {median_us(loop):.3f}")
-    print(f"python_step_us_fields {median_us(loop_fields):.3f}")
+    # The median, and the fastest repetition: the machine's other load only adds time, so the
+    # minimum is the loop's own cost when neighbours are busy.
+    for name, fn in (("python_step_us", loop), ("python_step_us_fields", loop_fields)):
+        t = times_us(fn)
+        print(f"{name} {statistics.median(t):.3f}  (fastest of {REPEATS}: {min(t):.3f})")
     return 0
 
 

@@ -26,12 +26,13 @@ def uav_sim_rtf(uav_sim, name, out):
 
 def main():
     uav_sim = os.environ["GEOFLIGHT_UAV_SIM"]
+    # Alternating repetitions; free_flight takes ~15 ms, so it gets more of them.
     reps = 1 if "--quick" in sys.argv else 3
     out = tempfile.mkdtemp(prefix="geoflight_bench_")
     for name in ["free_flight.yaml", "city.yaml"]:
         sc = geoflight.load_scenario(name)
         package, cli = [], []
-        for _ in range(reps):
+        for _ in range(reps * (3 if name == "free_flight.yaml" else 1)):
             package.append(sc.run().summary["real_time_factor"])
             cli.append(uav_sim_rtf(uav_sim, name, out))
         ratio = statistics.median(package) / statistics.median(cli)
