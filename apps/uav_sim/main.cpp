@@ -22,11 +22,7 @@ struct Progress {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (el < 1.0 && !shown) return;
     shown = true;
-    const int width = 30, filled = static_cast<int>(f * width);
-    const double eta = f > 0 ? el * (1.0 - f) / f : 0.0;
-    std::fprintf(stderr, "\r[%.*s%*s] %3.0f%%  ETA %5.1f s", filled, "==============================",
-                 width - filled, "", 100.0 * f, eta);
-    if (f >= 1.0) std::fprintf(stderr, "\n");
+    std::fputs(geoflight::sim::progress_bar(f, el).c_str(), stderr);
   }
 };
 

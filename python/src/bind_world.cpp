@@ -8,7 +8,6 @@
 
 #include <charconv>
 #include <chrono>
-#include <cstdio>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -20,6 +19,7 @@
 #include "bindings.hpp"
 #include "geoflight/runner/runner.hpp"
 #include "geoflight/scenario/scenario.hpp"
+#include "geoflight/scenario/world_generator.hpp"
 
 namespace geoflight::python {
 namespace py = pybind11;
@@ -29,21 +29,9 @@ using scenario::ScenarioError;
 
 namespace {
 
-const char* kind_name(MissionKind k) {
-  switch (k) {
-    case MissionKind::kWaypoints: return "waypoints";
-    case MissionKind::kApfOffline: return "apf_offline";
-    case MissionKind::kApfDynamic: return "apf_dynamic";
-    case MissionKind::kApfOnline: return "apf_online";
-  }
-  return "waypoints";
-}
-
 MissionKind kind_of(const std::string& s) {
-  if (s == "waypoints") return MissionKind::kWaypoints;
-  if (s == "apf_offline") return MissionKind::kApfOffline;
-  if (s == "apf_dynamic") return MissionKind::kApfDynamic;
-  if (s == "apf_online") return MissionKind::kApfOnline;
+  for (MissionKind k : {MissionKind::kWaypoints, MissionKind::kApfOffline, MissionKind::kApfDynamic, MissionKind::kApfOnline})
+    if (s == scenario::name_of(k)) return k;
   throw py::value_error("mission.type: expected one of waypoints, apf_offline, apf_dynamic, apf_online, got '" + s + "'");
 }
 
@@ -156,13 +144,8 @@ std::function<void(double)> progress_callback(py::object report) {
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (el < 1.0 && !*bar_shown) return;
       *bar_shown = true;
-      const int width = 30, filled = static_cast<int>(f * width);
-      const double eta = f > 0 ? el * (1.0 - f) / f : 0.0;
-      char line[128];
-      std::snprintf(line, sizeof line, "\r[%.*s%*s] %3.0f%%  ETA %5.1f s", filled, "==============================",
-                    width - filled, "", 100.0 * f, eta);
       const py::object err = py::module_::import("sys").attr("stderr");
-      err.attr("write")(std::string(line) + (f >= 1.0 ? "\n" : ""));
+      err.attr("write")(sim::progress_bar(f, el));
       err.attr("flush")();
       return;
     }
@@ -296,7 +279,7 @@ void bind_world(py::module_& m) {
 
   py::class_<Mission>(m, "Mission", "The scenario's mission section (see docs/scenario_reference.md).")
       .def_property(
-          "type", [](const Mission& x) { return std::string(kind_name(x.kind)); },
+          "type", [](const Mission& x) { return std::string(scenario::name_of(x.kind)); },
           [](Mission& x, const std::string& s) { x.kind = kind_of(s); },
           "waypoints, apf_offline, apf_dynamic or apf_online")
       .def_readwrite("waypoints", &Mission::waypoints, "waypoints missions (a list, copied)")
@@ -375,7 +358,7 @@ void bind_world(py::module_& m) {
       .def("run", &fly, py::arg("duration_s") = py::none(), py::arg("progress") = py::none(),
            "flies the scenario (see geoflight.run)")
       .def("__repr__", [](const Scenario& s) {
-        return "Scenario('" + s.name + "', " + kind_name(s.mission.kind) + ", " + std::to_string(s.duration_s) + " s)";
+        return "Scenario('" + s.name + "', " + scenario::name_of(s.mission.kind) + ", " + std::to_string(s.duration_s) + " s)";
       });
 
   m.def(

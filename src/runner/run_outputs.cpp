@@ -1,4 +1,5 @@
-// The files of one flight, as uav_sim and the Python package write them.
+// What uav_sim and the Python package show and write of a flight: the progress bar, and the
+// flight's files.
 
 #include <cstdio>
 #include <filesystem>
@@ -43,6 +44,15 @@ std::string points_csv(const std::vector<Eigen::Vector3d>& pts) {
 }
 
 }  // namespace
+
+std::string progress_bar(double f, double elapsed_s) {
+  const int width = 30, filled = static_cast<int>(f * width);
+  const double eta = f > 0 ? elapsed_s * (1.0 - f) / f : 0.0;
+  char line[128];
+  std::snprintf(line, sizeof line, "\r[%.*s%*s] %3.0f%%  ETA %5.1f s%s", filled, "==============================",
+                width - filled, "", 100.0 * f, eta, f >= 1.0 ? "\n" : "");
+  return line;
+}
 
 void write_outputs(const RunResult& r, const std::string& out_dir) {
   const fs::path dir(out_dir);

@@ -77,6 +77,10 @@ struct RunResult {
 
 RunResult run(const scenario::Scenario& sc, const RunOptions& options = {});
 
+/// One frame of the progress bar uav_sim and the Python package draw: "\r[====    ]  40%  ETA
+/// 12.3 s" from the fraction done and the wall time so far, with a newline once done.
+std::string progress_bar(double fraction, double elapsed_s);
+
 /// Writes what uav_sim writes into `out_dir` (created when missing): log.csv, summary.json
 /// and, for online missions, map_voxels.csv and lidar_hits.csv (x_m,y_m,z_m, 0.1 mm). Each file
 /// is written under a temporary name and renamed, so that an interrupted write never leaves a
