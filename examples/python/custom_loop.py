@@ -28,7 +28,7 @@ def main():
     dt = sc.simulator.dt_s  # 1 ms: controller and plant at 1 kHz
     for k in range(int(round(sc.duration_s / dt))):
         out = ctrl.update(sim.state(), traj.evaluate(k * dt))  # eqs. (8)-(13): u_T, tau
-        cmd = alloc.allocate(out.wrench)  # inverse of eq. (4): rotor speeds within their limits
+        cmd = alloc.allocate(out)  # inverse of eq. (4) on out.wrench: rotor speeds within their limits
         ctrl.set_achieved_thrust(cmd)  # the thrust the rotors really give: cmd.achieved.u_T_N
         sim.step(cmd)  # one RK4 step with the rotor speed commands cmd.speed_radps
 

@@ -104,9 +104,9 @@ class Allocator:
         """
         Raises ValueError (naming the field) unless the vehicle passes its check and every rotor carries a share of a pure thrust demand.
         """
-    def allocate(self, demand: Wrench) -> AllocationResult:
+    def allocate(self, demand: Wrench | ControllerOutput) -> AllocationResult:
         """
-        Wrench (u_T_N in N along -z_b, tau_Nm in N m body FRD) -> AllocationResult (a new object). Exact when feasible; otherwise thrust, then roll/pitch, then yaw.
+        Wrench (u_T_N in N along -z_b, tau_Nm in N m body FRD), or a ControllerOutput's wrench -> AllocationResult (a copy, yours to keep). Exact when feasible; otherwise thrust, then roll/pitch, then yaw.
         """
     def matrix(self) -> numpy.ndarray[numpy.float64[4, 4]]:
         """
@@ -728,7 +728,7 @@ class GeometricController:
         """
         the parameters (a copy), with the 0 thrust/torque limits filled from the rotors
         """
-    def set_achieved_thrust(self, u_T_N: typing.Any) -> None:
+    def set_achieved_thrust(self, u_T_N: float | AllocationResult) -> None:
         """
         The thrust (N) the actuators actually produce for the last command, or an AllocationResult (its achieved.u_T_N, in one call): the outer loop's acceleration model uses it. Each inner cycle resets it to the command; non-finite values are ignored.
         """
@@ -1312,7 +1312,7 @@ class QuadrotorSim:
         """
         the state (a copy): p, v world NED (m, m/s), R body FRD to world, omega body (rad/s), rotor speeds
         """
-    def step(self, speed_cmd_radps: typing.Any, ext: ExternalWrench = ...) -> None:
+    def step(self, speed_cmd_radps: numpy.ndarray[numpy.float64[4, 1]] | AllocationResult, ext: ExternalWrench = ...) -> None:
         """
         One RK4 step of dt_s with four rotor speed commands (rad/s: an array or list of 4, or an AllocationResult, whose speed_radps are used without a NumPy round trip), clamped to the rotor limits (a non-finite one keeps the current speed), and a constant external wrench ext (f_e_N world NED, N; tau_e_Nm body FRD, N m)
         """

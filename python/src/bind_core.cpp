@@ -5,6 +5,8 @@
 // Every call is the C++ one. What a user keeps (state(), output(), the AllocationResult) is
 // returned as a copy, so that it does not change under the user's feet on the next step; the
 // Eigen fields of such a copy are NumPy views into it (writing an element writes the copy).
+// The calls of a loop's step (state, update, allocate, set_achieved_thrust, step) are fast-call
+// methods that refill a result nobody holds any more instead of making a new one (fastcall.hpp).
 
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -14,6 +16,7 @@
 #include <string>
 
 #include "bindings.hpp"
+#include "fastcall.hpp"
 #include "geoflight/control/controller_status.hpp"
 #include "geoflight/control/geometric_controller.hpp"
 #include "geoflight/model/allocation.hpp"
@@ -94,9 +97,6 @@ void bind_allocation(py::module_& m) {
       .def_static(
           "check", [](const model::QuadrotorParams& p) { return check_result(Allocator::check(p)); },
           py::arg("vehicle"), "None when an Allocator can be built for `vehicle`, else the first offending field")
-      .def("allocate", &Allocator::allocate, py::arg("demand"),
-           "Wrench (u_T_N in N along -z_b, tau_Nm in N m body FRD) -> AllocationResult (a new object). "
-           "Exact when feasible; otherwise thrust, then roll/pitch, then yaw.")
       .def("wrench_from_speeds", &Allocator::wrench_from_speeds, py::arg("speeds_radps"),
            "Eq. (4) forward: four rotor speeds (rad/s) -> Wrench (N; N m, body FRD)")
       .def(
@@ -104,6 +104,23 @@ void bind_allocation(py::module_& m) {
           "eq. (4) (a copy): [tau_x, tau_y, tau_z, u_T] = A [w_1^2 .. w_4^2], N m and N per (rad/s)^2")
       .def("thrust_min_N", &Allocator::thrust_min_N, "least total thrust reachable with zero torque, N")
       .def("thrust_max_N", &Allocator::thrust_max_N, "largest total thrust reachable with zero torque, N");
+  struct AllocateTag;
+  fastcall::def<AllocateTag, Allocator>(
+      a, "allocate", std::array<const char*, 1>{"demand"}, 1,
+      [](Allocator& self, const std::array<PyObject*, 1>& arg) {
+        // A ControllerOutput is allocated as its wrench: one call fewer per step than out.wrench.
+        if (const auto* out = fastcall::exact<control::ControllerOutput>(arg[0]))
+          return fastcall::recycled(self.allocate(out->wrench));
+        if (py::isinstance<control::ControllerOutput>(arg[0]))
+          return fastcall::recycled(
+              self.allocate(py::handle(arg[0]).cast<const control::ControllerOutput&>().wrench));
+        return fastcall::recycled(
+            self.allocate(fastcall::arg<Wrench>(arg[0], "allocate", "demand", "a Wrench or a ControllerOutput")));
+      },
+      "allocate(self: geoflight._geoflight.Allocator, demand: Wrench | "
+      "ControllerOutput) -> geoflight._geoflight.AllocationResult\n\n"
+      "Wrench (u_T_N in N along -z_b, tau_Nm in N m body FRD), or a ControllerOutput's wrench -> "
+      "AllocationResult (a copy, yours to keep). Exact when feasible; otherwise thrust, then roll/pitch, then yaw.");
   copyable(a);
 }
 
@@ -157,10 +174,6 @@ void bind_controller(py::module_& m) {
           },
           py::arg("nominal"), py::arg("params"),
           "None when the controller can be built, else the first offending field")
-      .def("update", &GeometricController::update, py::arg("x"), py::arg("ref"),
-           py::return_value_policy::copy,
-           "Both loops in one call (a controller run at a single rate): state x (RigidBodyState, NED/FRD), "
-           "reference ref (FlatReference, NED) -> ControllerOutput (a copy)")
       .def("update_outer", &GeometricController::update_outer, py::arg("x"), py::arg("ref"),
            "Outer loop only (eqs. 9, 11, 12, 8): thrust vector F_d, R_d and its feed-forward rates")
       .def("update_inner", &GeometricController::update_inner, py::arg("x"), py::return_value_policy::copy,
@@ -178,25 +191,45 @@ void bind_controller(py::module_& m) {
       .def("set_mass", &GeometricController::set_mass, py::arg("mass_kg"),
            "the mass (kg) used by eqs. (11)-(12) from now on; non-finite or non-positive values are ignored")
       .def("mass_kg", &GeometricController::mass_kg, "the mass eqs. (11)-(12) use, kg")
-      .def(
-          "set_achieved_thrust",
-          [](GeometricController& self, const py::handle& u_T_N) {
-            // One function, not two overloads: a failed overload costs about a microsecond.
-            if (PyFloat_Check(u_T_N.ptr())) return self.set_achieved_thrust(PyFloat_AS_DOUBLE(u_T_N.ptr()));
-            if (py::isinstance<model::AllocationResult>(u_T_N))
-              return self.set_achieved_thrust(u_T_N.cast<const model::AllocationResult&>().achieved.u_T_N);
-            self.set_achieved_thrust(number(u_T_N, "u_T_N: expected a thrust in N or an AllocationResult"));
-          },
-          py::arg("u_T_N"),
-          "The thrust (N) the actuators actually produce for the last command, or an AllocationResult "
-          "(its achieved.u_T_N, in one call): the outer loop's acceleration model uses it. Each inner cycle "
-          "resets it to the command; non-finite values are ignored.")
       .def("achieved_thrust_N", &GeometricController::achieved_thrust_N,
            "the thrust the outer loop's model uses, N")
       .def("output", &GeometricController::output, py::return_value_policy::copy,
            "the last cycle's ControllerOutput (a copy)")
       .def("params", &GeometricController::params, py::return_value_policy::copy,
            "the parameters (a copy), with the 0 thrust/torque limits filled from the rotors");
+  struct UpdateTag;
+  fastcall::def<UpdateTag, GeometricController>(
+      c, "update", std::array<const char*, 2>{"x", "ref"}, 2,
+      [](GeometricController& self, const std::array<PyObject*, 2>& arg) {
+        const auto& x = fastcall::arg<RigidBodyState>(arg[0], "update", "x", "a RigidBodyState");
+        const auto& ref = fastcall::arg<FlatReference>(arg[1], "update", "ref", "a FlatReference");
+        return fastcall::recycled(self.update(x, ref));
+      },
+      "update(self: geoflight._geoflight.GeometricController, x: geoflight._geoflight.RigidBodyState, ref: "
+      "geoflight._geoflight.FlatReference) -> geoflight._geoflight.ControllerOutput\n\n"
+      "Both loops in one call (a controller run at a single rate): state x (RigidBodyState, NED/FRD), "
+      "reference ref (FlatReference, NED) -> ControllerOutput (a copy)");
+  struct AchievedThrustTag;
+  fastcall::def<AchievedThrustTag, GeometricController>(
+      c, "set_achieved_thrust", std::array<const char*, 1>{"u_T_N"}, 1,
+      [](GeometricController& self, const std::array<PyObject*, 1>& arg) {
+        PyObject* u = arg[0];
+        if (PyFloat_Check(u)) {
+          self.set_achieved_thrust(PyFloat_AS_DOUBLE(u));
+        } else if (const auto* r = fastcall::exact<model::AllocationResult>(u)) {
+          self.set_achieved_thrust(r->achieved.u_T_N);
+        } else if (py::isinstance<model::AllocationResult>(u)) {
+          self.set_achieved_thrust(py::handle(u).cast<const model::AllocationResult&>().achieved.u_T_N);
+        } else {
+          self.set_achieved_thrust(number(u, "u_T_N: expected a thrust in N or an AllocationResult"));
+        }
+        Py_RETURN_NONE;
+      },
+      "set_achieved_thrust(self: geoflight._geoflight.GeometricController, u_T_N: float | AllocationResult) -> "
+      "None\n\n"
+      "The thrust (N) the actuators actually produce for the last command, or an AllocationResult "
+      "(its achieved.u_T_N, in one call): the outer loop's acceleration model uses it. Each inner cycle "
+      "resets it to the command; non-finite values are ignored.");
   copyable(c);
 }
 
@@ -223,25 +256,11 @@ void bind_sim(py::module_& m) {
           "None when the plant can be built, else the first offending field")
       .def("reset", &QuadrotorSim::reset, py::arg("x"), py::arg("t_s") = 0.0,
            "restart from state x (RigidBodyState, NED/FRD) at time t_s (s), ground contact cleared")
-      .def(
-          "step",
-          [](QuadrotorSim& self, const py::handle& speed_cmd_radps, const ExternalWrench& ext) {
-            if (py::isinstance<model::AllocationResult>(speed_cmd_radps))
-              return self.step(speed_cmd_radps.cast<const model::AllocationResult&>().speed_radps, ext);
-            self.step(rotor_vector(speed_cmd_radps, "speed_cmd_radps"), ext);
-          },
-          py::arg("speed_cmd_radps"), py::arg_v("ext", ExternalWrench{}, "ExternalWrench()"),
-          "One RK4 step of dt_s with four rotor speed commands (rad/s: an array or list of 4, or an "
-          "AllocationResult, whose speed_radps are used without a NumPy round trip), clamped to the rotor "
-          "limits (a non-finite one keeps the current speed), and a constant external wrench ext (f_e_N world "
-          "NED, N; tau_e_Nm body FRD, N m)")
       .def("step_wrench", static_cast<StepWrench>(&QuadrotorSim::step_wrench), py::arg("w"),
            py::arg_v("ext", ExternalWrench{}, "ExternalWrench()"),
            "One RK4 step with ideal actuators: the Wrench (u_T_N in N along -z_b, tau_Nm in N m body FRD) "
            "applied as commanded and held over the step (non-finite components keep their previous value), "
            "with the constant external wrench ext")
-      .def("state", &QuadrotorSim::state, py::return_value_policy::copy,
-           "the state (a copy): p, v world NED (m, m/s), R body FRD to world, omega body (rad/s), rotor speeds")
       .def("time_s", &QuadrotorSim::time_s, "simulated time, s")
       .def("in_ground_contact", &QuadrotorSim::in_ground_contact, "the last step ended on the ground (z >= 0)")
       .def("rotor_wrench", &QuadrotorSim::rotor_wrench, py::arg("w"),
@@ -256,6 +275,34 @@ void bind_sim(py::module_& m) {
           "the four rotor effectiveness factors in [0, 1] (a copy)")
       .def("plant", &QuadrotorSim::plant, py::return_value_policy::copy, "the vehicle flown (a copy)")
       .def("params", &QuadrotorSim::params, py::return_value_policy::copy, "the simulator parameters (a copy)");
+  struct StepTag;
+  fastcall::def<StepTag, QuadrotorSim>(
+      s, "step", std::array<const char*, 2>{"speed_cmd_radps", "ext"}, 1,
+      [](QuadrotorSim& self, const std::array<PyObject*, 2>& arg) {
+        static const ExternalWrench kNone{};
+        const ExternalWrench& ext =
+            arg[1] ? fastcall::arg<ExternalWrench>(arg[1], "step", "ext", "an ExternalWrench") : kNone;
+        if (const auto* r = fastcall::exact<model::AllocationResult>(arg[0])) {
+          self.step(r->speed_radps, ext);
+        } else if (py::isinstance<model::AllocationResult>(arg[0])) {
+          self.step(py::handle(arg[0]).cast<const model::AllocationResult&>().speed_radps, ext);
+        } else {
+          self.step(rotor_vector(arg[0], "speed_cmd_radps"), ext);
+        }
+        Py_RETURN_NONE;
+      },
+      "step(self: geoflight._geoflight.QuadrotorSim, speed_cmd_radps: numpy.ndarray[numpy.float64[4, 1]] | "
+      "AllocationResult, ext: geoflight._geoflight.ExternalWrench = ExternalWrench()) -> None\n\n"
+      "One RK4 step of dt_s with four rotor speed commands (rad/s: an array or list of 4, or an "
+      "AllocationResult, whose speed_radps are used without a NumPy round trip), clamped to the rotor "
+      "limits (a non-finite one keeps the current speed), and a constant external wrench ext (f_e_N world "
+      "NED, N; tau_e_Nm body FRD, N m)");
+  struct StateTag;
+  fastcall::def<StateTag, QuadrotorSim>(
+      s, "state", std::array<const char*, 0>{}, 0,
+      [](QuadrotorSim& self, const std::array<PyObject*, 0>&) { return fastcall::recycled(self.state()); },
+      "state(self: geoflight._geoflight.QuadrotorSim) -> geoflight._geoflight.RigidBodyState\n\n"
+      "the state (a copy): p, v world NED (m, m/s), R body FRD to world, omega body (rad/s), rotor speeds");
   copyable(s);
 }
 

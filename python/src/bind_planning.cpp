@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "fastcall.hpp"
 #include "geoflight/planning/apf.hpp"
 #include "geoflight/trajectory/min_jerk.hpp"
 
@@ -49,13 +50,22 @@ void bind_trajectory(py::module_& m) {
         "times_s: strictly increasing t_k (s); positions_m: p_k (world NED, m), an (N, 3) array or a list of "
         "3-vectors; yaw_rad: psi_k (rad), empty (yaw 0 throughout) or one per waypoint, unwrapped so that "
         "each leg turns the short way. Raises ValueError naming the inconsistent field.")
-      .def("evaluate", &MinJerkTrajectory::evaluate, py::arg("t"),
-           "FlatReference at time t (s): p, v, a, j, s (world NED) and yaw, yaw_rate, yaw_acc. Before the "
-           "first and after the last time it holds that end point with zero derivatives.")
       .def("start_time", &MinJerkTrajectory::start_time, "t_0, s")
       .def("end_time", &MinJerkTrajectory::end_time, "t_end, s")
       .def("num_waypoints", &MinJerkTrajectory::num_waypoints, "number of waypoints (knots)")
       .def("times", &MinJerkTrajectory::times, "the knot times, s (a list, copied)");
+  // Called at every step of a Python loop: a fast-call method (fastcall.hpp).
+  struct EvaluateTag;
+  fastcall::def<EvaluateTag, MinJerkTrajectory>(
+      t, "evaluate", std::array<const char*, 1>{"t"}, 1,
+      [](MinJerkTrajectory& self, const std::array<PyObject*, 1>& arg) -> PyObject* {
+        const double t_s = PyFloat_Check(arg[0]) ? PyFloat_AS_DOUBLE(arg[0]) : PyFloat_AsDouble(arg[0]);
+        if (t_s == -1.0 && PyErr_Occurred()) return nullptr;
+        return fastcall::recycled(self.evaluate(t_s));
+      },
+      "evaluate(self: geoflight._geoflight.MinJerkTrajectory, t: float) -> geoflight._geoflight.FlatReference\n\n"
+      "FlatReference at time t (s): p, v, a, j, s (world NED) and yaw, yaw_rate, yaw_acc. Before the "
+      "first and after the last time it holds that end point with zero derivatives.");
   copyable(t);
 }
 

@@ -1,10 +1,11 @@
 """Cost of one closed-loop step from Python: ctrl.update + alloc.allocate + sim.step, with the
 state read back and the achieved thrust reported, as a custom loop does
 (examples/python/custom_loop.py), on a hover and a 1 m waypoint step switched every second.
-Times N = 20000 steps, 5 times, and prints the median wall time per step:
+Times N = 20000 steps, 7 times, and prints the median wall time per step:
 
-    python_step_us <value>        the loop as the example writes it (sim.step(cmd))
-    python_step_us_fields <value> the same, reading cmd.achieved.u_T_N and cmd.speed_radps
+    python_step_us <value>        the loop as the example writes it (allocate(out), step(cmd))
+    python_step_us_fields <value> the same through out.wrench, cmd.achieved.u_T_N and
+                                  cmd.speed_radps: pybind11 properties and NumPy views
 
     PYTHONPATH=<build>/python python tests/python/bench_core_step.py
 
@@ -38,7 +39,7 @@ def loop(n):
     t0 = time.perf_counter()
     for k in range(n):
         out = ctrl.update(sim.state(), refs[(k // 1000) & 1])
-        cmd = alloc.allocate(out.wrench)
+        cmd = alloc.allocate(out)
         ctrl.set_achieved_thrust(cmd)
         sim.step(cmd)
     elapsed = time.perf_counter() - t0

@@ -4,6 +4,11 @@ Prints one line per measure (medians over alternating repetitions):
   package_vs_uav_sim_<scenario> <ratio of real-time factors, package / uav_sim>
   threads_4_over_1 <wall time of 4 flights in 4 threads / wall time of 1 flight>
 Run by ctest (label benchmark) with GEOFLIGHT_UAV_SIM set; `--quick` takes one repetition.
+
+Each repetition of either side is a fresh process: on the reference machine (a 2-vCPU EPYC VM)
+a process draws a speed at its start that holds for its life and differs by up to 1.4x between
+processes (neither address-space randomisation, the hash seed nor the CPU sets it), so flights
+repeated inside one process would compare one draw against several.
 """
 
 import json
@@ -24,16 +29,21 @@ def uav_sim_rtf(uav_sim, name, out):
         return json.load(f)["real_time_factor"]
 
 
+def package_rtf(name):
+    code = f"import geoflight; print(geoflight.load_scenario({name!r}).run().summary['real_time_factor'])"
+    r = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+    return float(r.stdout)
+
+
 def main():
     uav_sim = os.environ["GEOFLIGHT_UAV_SIM"]
-    # Alternating repetitions; free_flight takes ~15 ms, so it gets more of them.
-    reps = 1 if "--quick" in sys.argv else 3
+    # Alternating repetitions, each in its own process; free_flight takes ~15 ms, so it gets more.
+    reps = 1 if "--quick" in sys.argv else 5
     out = tempfile.mkdtemp(prefix="geoflight_bench_")
     for name in ["free_flight.yaml", "city.yaml"]:
-        sc = geoflight.load_scenario(name)
         package, cli = [], []
         for _ in range(reps * (3 if name == "free_flight.yaml" else 1)):
-            package.append(sc.run().summary["real_time_factor"])
+            package.append(package_rtf(name))
             cli.append(uav_sim_rtf(uav_sim, name, out))
         ratio = statistics.median(package) / statistics.median(cli)
         print(f"package_vs_uav_sim_{name.removesuffix('.yaml')} {ratio:.3f}  "

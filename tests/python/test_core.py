@@ -4,6 +4,7 @@ Python loop (allocation, hover, trajectory, APF law, estimator, a whole free_fli
 
 import copy
 import math
+import weakref
 
 import numpy as np
 import pytest
@@ -167,6 +168,87 @@ def test_accessors_return_copies():
     np.testing.assert_array_equal(out.e_p, e_p)
     ctrl.output().wrench.u_T_N = -1.0
     assert ctrl.output().wrench.u_T_N > 0.0
+
+
+def test_recycled_results_never_change_what_someone_still_holds():
+    # state(), update() and allocate() refill a previous result that nothing refers to any more;
+    # a result held by a name, a list, a NumPy view of one of its fields or a weak reference
+    # must keep its values, and each call must return the current values.
+    q = gf.ardrone()
+    sim = gf.QuadrotorSim(q, gf.SimParams())
+    sim.reset(hover_state())
+    alloc = gf.Allocator(q)
+    ctrl = gf.GeometricController(q, gf.ControllerParams())
+    ref = gf.FlatReference(p=[1.0, -1.0, -6.0], yaw=0.3)
+    kept, views, weak, expected = [], [], [], []
+    for k in range(60):
+        x = sim.state()
+        out = ctrl.update(x, ref)
+        cmd = alloc.allocate(out)
+        assert x.p.tolist() == sim.state().p.tolist()
+        assert out.e_p.tolist() == (x.p - ref.p).tolist()
+        assert cmd.speed_radps.tolist() == alloc.allocate(out.wrench).speed_radps.tolist()
+        if k % 10 == 0:
+            kept.append((sim.state(), ctrl.update(x, ref), alloc.allocate(out)))
+            expected.append((x.p.copy(), out.e_p.copy(), cmd.speed_radps.copy()))
+            views.append(sim.state().p)  # the view alone keeps its state alive
+            w = weakref.ref(alloc.allocate(out))  # dead at once: nothing holds it
+            weak.append(w)
+        ctrl.set_achieved_thrust(cmd)
+        sim.step(cmd)
+    for (x, out, cmd), (p, e_p, w), v in zip(kept, expected, views):
+        assert x.p.tolist() == p.tolist() and v.tolist() == p.tolist()
+        assert out.e_p.tolist() == e_p.tolist() and cmd.speed_radps.tolist() == w.tolist()
+    assert all(w() is None for w in weak)
+    # an object with a live weak reference is not refilled either
+    x = sim.state()
+    w = weakref.ref(x)
+    p = x.p.copy()
+    del x
+    sim.step(alloc.allocate(ctrl.update(sim.state(), ref)))
+    if w() is not None:
+        assert w().p.tolist() == p.tolist()
+
+
+def test_per_step_methods_take_keywords_subclasses_and_name_bad_arguments():
+    q = gf.ardrone()
+    sim = gf.QuadrotorSim(q, gf.SimParams())
+    sim.reset(hover_state())
+    ctrl = gf.GeometricController(q, gf.ControllerParams())
+    alloc = gf.Allocator(q)
+    ref = gf.FlatReference(p=[0.5, 0.0, -5.0])
+
+    class MyState(gf.RigidBodyState):
+        pass
+
+    x = MyState(p=[0.0, 0.0, -5.0])
+    a = ctrl.update(x, ref).wrench
+    b = ctrl.update(ref=ref, x=sim.state()).wrench
+    assert (a.u_T_N, a.tau_Nm.tolist()) == (b.u_T_N, b.tau_Nm.tolist())
+    cmd = alloc.allocate(demand=b)
+    twin = copy.deepcopy(sim)
+    sim.step(cmd, ext=gf.ExternalWrench())
+    twin.step(speed_cmd_radps=cmd.speed_radps)
+    assert sim.state().v.tolist() == twin.state().v.tolist()
+    ctrl.set_achieved_thrust(u_T_N=cmd)
+    assert ctrl.achieved_thrust_N() == cmd.achieved.u_T_N
+    with pytest.raises(TypeError, match=r"update\(\): ref: expected a FlatReference, got str"):
+        ctrl.update(x, "here")
+    with pytest.raises(TypeError, match=r"allocate\(\): demand: expected a Wrench or a ControllerOutput"):
+        alloc.allocate(3.0)
+    with pytest.raises(TypeError, match=r"step\(\): ext: expected an ExternalWrench"):
+        sim.step(cmd, ext=1)
+    with pytest.raises(TypeError, match=r"update\(\) missing required argument 'ref'"):
+        ctrl.update(x)
+    with pytest.raises(TypeError, match=r"step\(\) got an unexpected keyword argument 'speed'"):
+        sim.step(speed=cmd)
+    with pytest.raises(TypeError, match=r"step\(\) got multiple values for argument 'speed_cmd_radps'"):
+        sim.step(cmd, speed_cmd_radps=cmd)
+    with pytest.raises(TypeError, match=r"state\(\) takes 0 positional arguments but 1 were given"):
+        sim.state(1)
+    with pytest.raises(TypeError):
+        gf.QuadrotorSim.state(ctrl)  # not a QuadrotorSim
+    assert gf.GeometricController.update.__doc__.startswith("update(self: geoflight._geoflight.GeometricController")
 
 
 def test_eigen_fields_are_writable_views_of_their_object():
