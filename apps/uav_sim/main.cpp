@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet,-q", quiet, "no progress bar and no summary on stderr");
   bool plot = false;
   app.add_flag("--plot", plot, "render PNG figures into OUT/plots with scripts/plot_flight.py (matplotlib)");
+  std::string scenario_out;
+  app.add_option("--write-scenario", scenario_out,
+                 "write the scenario as flown (overrides applied, a generate: section drawn) to this file, "
+                 "before the flight; it flies the same flight again");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -54,6 +58,17 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "uav_sim: " << e.what() << "\n";
     return 2;
+  }
+
+  // A generated world is plotted from its drawn obstacles: the file itself has only generate:.
+  if (scenario_out.empty() && plot && sc.world_seed) scenario_out = (std::filesystem::path(out_dir) / "scenario.yaml").string();
+  if (!scenario_out.empty()) {
+    try {
+      geoflight::sim::write_scenario(sc, scenario_out);
+    } catch (const std::exception& e) {
+      std::cerr << "uav_sim: " << e.what() << "\n";
+      return 2;
+    }
   }
 
   geoflight::sim::RunOptions opts;
@@ -82,7 +97,8 @@ int main(int argc, char** argv) {
                               fs::path(GEOFLIGHT_INSTALL_DATA_DIR) / "plot_flight.py"})
       if (fs::exists(p)) script = p.string();
     const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " '" + script + "' '" + out_dir + "' --scenario '" + sc.source_file + "'";
+    const std::string& plotted = scenario_out.empty() ? sc.source_file : scenario_out;
+    const std::string cmd = python + " '" + script + "' '" + out_dir + "' --scenario '" + plotted + "'";
     if (script.empty() || std::system(cmd.c_str()) != 0) std::cerr << "uav_sim: plotting failed (" << cmd << ")\n";
   }
   if (!quiet) {

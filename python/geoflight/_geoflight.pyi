@@ -1520,6 +1520,11 @@ class Scenario:
     def plant(self, arg0: QuadrotorParams) -> None:
         ...
     @property
+    def resolved_yaml(self) -> str:
+        """
+        the scenario file that flies this scenario again, as loaded: overrides applied, a generate: section replaced by what it drew (uav_sim --write-scenario); attribute changes made since loading are not in it
+        """
+    @property
     def simulator(self) -> SimParams:
         """
         the RK4 step and the ground
@@ -1554,6 +1559,11 @@ class Scenario:
     @vehicle_radius_m.setter
     def vehicle_radius_m(self, arg0: float) -> None:
         ...
+    @property
+    def world_seed(self) -> int | None:
+        """
+        generate.seed when the file's generate: section drew the world, else None
+        """
 class ScenarioError(ValueError):
     """
     A bad scenario file, override or set-up: the message is what uav_sim prints after 'uav_sim: ' (file, line, column, key and what was expected). A ValueError.

@@ -347,6 +347,12 @@ void bind_world(py::module_& m) {
       .def_readwrite("vehicle_radius_m", &Scenario::vehicle_radius_m, "collision sphere")
       .def_readwrite("log_rate_hz", &Scenario::log_rate_hz)
       .def_readwrite("seed", &Scenario::seed)
+      .def_readonly("world_seed", &Scenario::world_seed,
+                    "generate.seed when the file's generate: section drew the world, else None")
+      .def_readonly("resolved_yaml", &Scenario::resolved_yaml,
+                    "the scenario file that flies this scenario again, as loaded: overrides applied, a "
+                    "generate: section replaced by what it drew (uav_sim --write-scenario); attribute "
+                    "changes made since loading are not in it")
       .def_property_readonly("obstacle_names",
                              [](const Scenario& s) {
                                std::vector<std::string> n;

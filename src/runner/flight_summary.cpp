@@ -56,6 +56,7 @@ Summary summarize(const scenario::Scenario& sc, const FlightEnd& end, const Flig
                   bool envelope) {
   Summary s;
   s.scenario = sc.name;
+  if (sc.world_seed) s.world_seed = static_cast<long long>(*sc.world_seed);
   s.status = status_text(end.status);
   s.goals_reached = monitor.goals_reached();
   s.goals_total = static_cast<int>(sc.mission.goals.size());

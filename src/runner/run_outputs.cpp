@@ -65,4 +65,12 @@ void write_outputs(const RunResult& r, const std::string& out_dir) {
   if (!r.lidar_hits.empty()) write_file(dir / "lidar_hits.csv", points_csv(r.lidar_hits));
 }
 
+void write_scenario(const scenario::Scenario& sc, const std::string& path) {
+  const fs::path p(path);
+  std::error_code ec;
+  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
+  if (ec) throw std::runtime_error("cannot create " + p.parent_path().string() + " (" + ec.message() + ")");
+  write_file(p, sc.resolved_yaml);
+}
+
 }  // namespace geoflight::sim

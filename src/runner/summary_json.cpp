@@ -71,6 +71,7 @@ std::string Summary::to_json() const {
   j["lidar_scan_us"] = optional(lidar_scan_us);
   j["map_update_us"] = optional(map_update_us);
   j["apf_query_us"] = optional(apf_query_us);
+  j["world_seed"] = optional(world_seed);
   j["control_step_us"] = number(control_step_us);
   // Invalid UTF-8 in a name is replaced rather than thrown on: writing the summary never fails.
   return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";

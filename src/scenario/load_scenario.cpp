@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "geoflight/scenario/world_generator.hpp"
 #include "overrides.hpp"
 #include "section_readers.hpp"
 
@@ -77,6 +78,51 @@ Scenario read(const YAML::Node& root, const std::string& file, const detail::Ove
   return sc;
 }
 
+/// A file with a generate: section. The rest of the file is read first, with a stand-in goal,
+/// for what the generator keeps (vehicle, loop, mission settings, sensing, collision radius);
+/// what it draws is then written into the tree as the file's own obstacles, start, goals and
+/// duration, and the tree is read again: the scenario flown is the one its resolved_yaml
+/// states, read by the same readers.
+Scenario read_generated(YAML::Node root, const std::string& file, const detail::OverrideNodes& overrides) {
+  const Section top(root, "", file, &overrides);
+  const Section gen = top.child("generate");
+  const Section mission = top.child("mission");
+  if (top.has("obstacles")) top.fail("obstacles", "no obstacles beside generate: (it draws them)");
+  if (top.has("start")) top.fail("start", "no start beside generate: (it draws one on the ground)");
+  if (mission.has("goals")) mission.fail("goals", "no goals beside generate: (it draws them)");
+  const YAML::Node simulator = static_cast<const YAML::Node&>(root)["simulator"];
+  const bool own_duration = simulator.IsDefined() && simulator.IsMap() && simulator["duration_s"].IsDefined() &&
+                            !simulator["duration_s"].IsNull();
+
+  root.remove("generate");
+  // The APF missions need a goal to be read; any other type is read as it is, and refused below.
+  const YAML::Node type = static_cast<const YAML::Node&>(root)["mission"]["type"];
+  if (type.IsDefined() && type.IsScalar() && (type.Scalar() == "apf_offline" || type.Scalar() == "apf_online")) {
+    YAML::Node stand_in(YAML::NodeType::Sequence);
+    stand_in.push_back(detail::exact_vector(Eigen::Vector3d(0.0, 0.0, -1.0)));
+    root["mission"]["goals"] = stand_in;
+  }
+  const Scenario base = read(root, file, overrides);
+
+  const WorldGeneratorParams p = detail::read_generate(gen, base.mission.kind);
+  const auto seed = static_cast<std::uint64_t>(gen.number_or("seed", static_cast<double>(base.seed), 0, 9.007199254740992e15));
+  gen.finish();
+  GeneratedWorld drawn;
+  try {
+    drawn = generate_world_detailed(p, seed, base);
+  } catch (const std::runtime_error& e) {
+    gen.fail("seed", std::string("a seed and parameters that give a world (") + e.what() + ")");
+  }
+  root["obstacles"] = detail::drawn_obstacles(drawn.drawn);
+  root["start"]["position_m"] = detail::exact_vector(drawn.scenario.start.p);
+  root["mission"]["goals"] = detail::exact_points(drawn.scenario.mission.goals);
+  if (!own_duration) root["simulator"]["duration_s"] = detail::exact_number(drawn.scenario.duration_s);
+  Scenario sc = read(root, file, overrides);
+  sc.world_seed = seed;
+  sc.resolved_yaml = "# " + file + " with its generate: section drawn: " + drawn.describe() + "\n" + YAML::Dump(root) + "\n";
+  return sc;
+}
+
 Scenario parse(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
   YAML::Node root;
   try {
@@ -92,7 +138,10 @@ Scenario parse(const std::string& text, const std::string& file, const std::vect
   detail::OverrideNodes from_command_line;
   for (const std::string& o : overrides) detail::apply_override(root, o, file, from_command_line);
   try {
-    return read(root, file, from_command_line);
+    if (static_cast<const YAML::Node&>(root)["generate"].IsDefined()) return read_generated(root, file, from_command_line);
+    Scenario sc = read(root, file, from_command_line);
+    sc.resolved_yaml = YAML::Dump(root) + "\n";
+    return sc;
   } catch (const YAML::Exception& e) {
     throw ScenarioError(file + ": " + e.what());
   }

@@ -5,9 +5,11 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "geoflight/math/constants.hpp"
 #include "geoflight/scenario/scenario.hpp"
+#include "geoflight/scenario/world_generator.hpp"
 #include "yaml_reader.hpp"
 
 namespace geoflight::scenario::detail {
@@ -49,6 +51,14 @@ mapping::OnlineApfParams read_online_apf(const Section& s, mapping::OnlineApfPar
 void read_obstacles(const Section& top, Scenario& sc);
 void read_disturbances(const Section& top, Scenario& sc);
 void read_sensing(const Section& top, Scenario& sc);
+
+// generate: (read_generate.cpp): the generator's parameters for the file's mission kind, and
+// what it drew as scenario-file nodes, every number in the shortest text that reads back exact.
+WorldGeneratorParams read_generate(const Section& g, MissionKind mission);
+YAML::Node drawn_obstacles(const std::vector<DrawnObstacle>& drawn);
+YAML::Node exact_points(const std::vector<Eigen::Vector3d>& points);
+YAML::Node exact_vector(const Eigen::Vector3d& v);
+YAML::Node exact_number(double v);
 
 // estimator:, faults:, log: (read_estimator.cpp, read_faults.cpp, read_log.cpp)
 EstimatorSettings read_estimator(const Section& s);

@@ -11,13 +11,12 @@
 #include <utility>
 #include <variant>
 
+#include "geoflight/math/constants.hpp"
 #include "geoflight/world/mesh_io.hpp"
 #include "geoflight/world/obstacle_world.hpp"
 
 namespace geoflight::scenario {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 /// Uniform numbers from the raw 64-bit stream (not std::uniform_real_distribution, whose
 /// output is implementation-defined): the same seed gives the same world everywhere.
@@ -203,9 +202,16 @@ std::vector<MeshModel> load_models(const WorldGeneratorParams& p) {
   return models;
 }
 
-/// One obstacle of the kind's mix, centred (its footprint) at xy.
+/// A yaw as scenario files give it (degrees), turned into R with the reader's arithmetic.
+Eigen::Matrix3d yaw_rotation(double yaw_deg) {
+  constexpr double kDeg = math::kPi / 180.0;  // section_readers.hpp's
+  return world::rotation_from_yaw_pitch_roll(yaw_deg * kDeg, 0.0 * kDeg, 0.0 * kDeg);
+}
+
+/// One obstacle of the kind's mix, centred (its footprint) at xy; `spec` receives it as a
+/// scenario file entry.
 world::Obstacle draw_obstacle(Draw& d, const WorldGeneratorParams& p, const std::vector<MeshModel>& models,
-                              int index) {
+                              int index, DrawnObstacle& spec) {
   const double top = p.altitude_max_m + p.obstacle_top_above_flight_m;
   auto height = [&](double lo, double hi) { return d.uniform(std::max(lo, top), std::max(hi, top)); };
   const Eigen::Vector2d xy(d.uniform(-0.5 * p.extent_m, 0.5 * p.extent_m),
@@ -220,6 +226,11 @@ world::Obstacle draw_obstacle(Draw& d, const WorldGeneratorParams& p, const std:
     c.height_m = height_m;
     o.shape = c;
     o.name = kind + std::to_string(index);
+    spec = DrawnObstacle{};
+    spec.type = "cylinder";
+    spec.position_m = {xy.x(), xy.y(), 0.0};
+    spec.radius_m = radius_m;
+    spec.height_m = height_m;
   };
   if (p.kind == WorldKind::kForest) {
     const double r = d.uniform(p.tree_radius_min_m, p.tree_radius_max_m);
@@ -232,9 +243,15 @@ world::Obstacle draw_obstacle(Draw& d, const WorldGeneratorParams& p, const std:
     const double h = height(p.building_height_min_m, p.building_height_max_m);
     b.size_m = {d.uniform(p.box_side_min_m, p.box_side_max_m), d.uniform(p.box_side_min_m, p.box_side_max_m), h};
     b.center_m = {xy.x(), xy.y(), -0.5 * h};
-    b.R = world::rotation_from_yaw_pitch_roll(d.uniform(-kPi, kPi), 0.0, 0.0);
+    const double yaw_deg = d.uniform(-180.0, 180.0);
+    b.R = yaw_rotation(yaw_deg);
     o.shape = b;
     o.name = "box_" + std::to_string(index);
+    spec = DrawnObstacle{};
+    spec.type = "box";
+    spec.position_m = b.center_m;
+    spec.size_m = b.size_m;
+    spec.yaw_deg = yaw_deg;
   } else if (u < p.city_box_share + p.city_cylinder_share) {
     const double r = d.uniform(p.city_cylinder_radius_min_m, p.city_cylinder_radius_max_m);
     cylinder(r, height(p.building_height_min_m, p.building_height_max_m), "tower_");
@@ -242,7 +259,8 @@ world::Obstacle draw_obstacle(Draw& d, const WorldGeneratorParams& p, const std:
     const MeshModel& m = models[static_cast<std::size_t>(d.integer(0, static_cast<int>(models.size()) - 1))];
     world::MeshPose pose;
     pose.scale = std::max(1.0, top / m.height_m);
-    pose.R = world::rotation_from_yaw_pitch_roll(d.uniform(-kPi, kPi), 0.0, 0.0);
+    const double yaw_deg = d.uniform(-180.0, 180.0);
+    pose.R = yaw_rotation(yaw_deg);
     // The footprint's centre goes to xy: p_world = t + R (s p_file).
     const Eigen::Vector3d c_local(m.footprint.c.x(), m.footprint.c.y(), 0.0);
     pose.translation_m = Eigen::Vector3d(xy.x(), xy.y(), 0.0) - pose.R * (pose.scale * c_local);
@@ -252,7 +270,14 @@ world::Obstacle draw_obstacle(Draw& d, const WorldGeneratorParams& p, const std:
     shape.closed = m.local.closed;
     o.shape = std::move(shape);
     o.name = m.label + "_" + std::to_string(index);
+    spec = DrawnObstacle{};
+    spec.type = "mesh";
+    spec.position_m = pose.translation_m;
+    spec.yaw_deg = yaw_deg;
+    spec.scale = pose.scale;
+    spec.file = m.file;
   }
+  spec.name = o.name;
   return o;
 }
 
@@ -333,10 +358,17 @@ ConnectivityReport check_connectivity(const Scenario& sc, const WorldGeneratorPa
 
 GeneratedWorld generate_world_detailed(const WorldGeneratorParams& p, std::uint64_t seed) {
   p.validate();
+  return generate_world_detailed(p, seed, base_scenario(p.mission));
+}
+
+GeneratedWorld generate_world_detailed(const WorldGeneratorParams& p, std::uint64_t seed, Scenario sc) {
+  p.validate();
+  if (sc.mission.kind != p.mission)
+    throw std::invalid_argument(std::string("WorldGeneratorParams: mission is ") + name_of(p.mission) +
+                                " but the base scenario flies " + name_of(sc.mission.kind));
   GeneratedWorld out;
   out.kind = p.kind;
   out.seed = seed;
-  Scenario sc = base_scenario(p.mission);
   const std::vector<MeshModel> models = p.kind == WorldKind::kCity ? load_models(p) : std::vector<MeshModel>{};
   const double radius = sc.vehicle_radius_m;
   const double lo = -0.5 * p.extent_m + p.edge_margin_m, hi = 0.5 * p.extent_m - p.edge_margin_m;
@@ -345,17 +377,20 @@ GeneratedWorld generate_world_detailed(const WorldGeneratorParams& p, std::uint6
   for (int draw = 1; draw <= p.max_world_draws; ++draw) {
     // Obstacles, footprints at least min_gap_m apart.
     std::vector<world::Obstacle> obstacles;
+    std::vector<DrawnObstacle> drawn;
     std::vector<Footprint> placed;
     const int count = d.integer(p.obstacles_min, p.obstacles_max);
     for (int i = 0; i < count; ++i) {
       for (int attempt = 0; attempt < p.placement_attempts; ++attempt) {
-        world::Obstacle o = draw_obstacle(d, p, models, i + 1);
+        DrawnObstacle spec;
+        world::Obstacle o = draw_obstacle(d, p, models, i + 1, spec);
         const Footprint f = footprint_of(o);
         bool clear = true;
         for (const auto& q : placed) clear = clear && (f.c - q.c).norm() >= f.r + q.r + p.min_gap_m;
         if (!clear) continue;
         placed.push_back(f);
         obstacles.push_back(std::move(o));
+        drawn.push_back(std::move(spec));
         break;
       }
     }
@@ -411,6 +446,7 @@ GeneratedWorld generate_world_detailed(const WorldGeneratorParams& p, std::uint6
     sc.name = std::string("generated_") + name_of(p.kind) + "_" +
               (p.mission == MissionKind::kApfOffline ? "offline" : "online") + "_" + std::to_string(seed);
     out.world_draws = draw;
+    out.drawn = std::move(drawn);
     out.scenario = std::move(sc);
     return out;
   }

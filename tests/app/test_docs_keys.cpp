@@ -175,6 +175,15 @@ obstacles:
   - {name: c, type: cylinder, center_m: [10, -7], radius_m: 0.5, height_m: 3}
 )";
 
+// A drawn world: the generate: section reads every key of its own (their defaults otherwise).
+constexpr const char* kEveryKeyGenerate = R"(
+frame: NED
+mission:
+  type: apf_offline
+  apf: {k_a: 0.5, k_r: 0.7, eta0_m: 2.5}
+generate: {world: forest, seed: 2, extent_m: 20, obstacles_min: 5, obstacles_max: 10}
+)";
+
 }  // namespace
 
 TEST(DocsKeys, EveryShippedScenarioLoads) {
@@ -200,6 +209,7 @@ TEST(DocsKeys, ReferenceMatchesEveryLoaderBranch) {
   ASSERT_NO_THROW(geoflight::scenario::parse_scenario(kEveryKeyWaypoints, "every_key_waypoints.yaml"));
   ASSERT_NO_THROW(geoflight::scenario::parse_scenario(kEveryKeyApf, "every_key_apf.yaml"));
   ASSERT_NO_THROW(geoflight::scenario::parse_scenario(kEveryKeyOnline, "every_key_online.yaml"));
+  ASSERT_NO_THROW(geoflight::scenario::parse_scenario(kEveryKeyGenerate, "every_key_generate.yaml"));
   const std::set<std::string> documented = documented_table_keys(read_text(kReference));
   const std::vector<std::string> accepted = accepted_keys();
   std::vector<std::string> undocumented;

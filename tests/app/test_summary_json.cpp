@@ -23,7 +23,7 @@ TEST(SummaryJson, WritesEveryKeyInTheDocumentedOrder) {
       "time_to_goal_s", "max_desired_acceleration_mps2", "max_desired_jerk_mps3", "thrust_saturated_fraction",
       "torque_saturated_fraction", "ground_touches", "actuators", "onboard_precision", "retimed_duration_factor",
       "reference_guard_cycles", "occupied_voxels", "local_minima_escaped", "lidar_scan_us", "map_update_us",
-      "apf_query_us", "control_step_us"};
+      "apf_query_us", "world_seed", "control_step_us"};
   const std::string j = Summary{}.to_json();
   std::size_t at = 0, n = 0;
   for (const char* k : keys) {

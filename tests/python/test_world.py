@@ -334,6 +334,23 @@ def test_writing_leaves_whole_files_or_an_error(tmp_path):
         flight.write(str(tmp_path / "log.csv" / "x"))  # a file where the directory should be
 
 
+def test_a_generated_world_is_drawn_per_seed_and_its_resolved_file_flies_it_again(tmp_path):
+    a = geoflight.load_scenario("generated_forest.yaml", {"generate.seed": 8})
+    assert a.world_seed == 8 and geoflight.load_scenario("free_flight.yaml").world_seed is None
+    b = geoflight.load_scenario("generated_forest.yaml", {"generate.seed": 9})
+    assert a.obstacle_names and not np.array_equal(a.mission.goals, b.mission.goals)
+    path = tmp_path / "drawn.yaml"
+    path.write_text(a.resolved_yaml)
+    again = geoflight.load_scenario(str(path))
+    assert again.world_seed is None and again.obstacle_names == a.obstacle_names
+    assert np.array_equal(again.mission.goals, a.mission.goals) and again.duration_s == a.duration_s
+    fa, fb = a.run(duration_s=3.0), again.run(duration_s=3.0)
+    assert fa.log_csv == fb.log_csv
+    assert fa.summary["world_seed"] == 8 and fb.summary["world_seed"] is None
+    with pytest.raises(geoflight.ScenarioError, match="key 'generate.seed'"):
+        geoflight.load_scenario("generated_forest.yaml", {"generate.seed": -1})
+
+
 def test_data_directory_holds_the_shipped_scenarios():
     names = os.listdir(geoflight.data_directory())
     for n in ["city.yaml", "free_flight.yaml", "gazebo_online.yaml"]:

@@ -55,6 +55,7 @@ struct Summary {
   std::optional<double> lidar_scan_us;        ///< mean wall time of one scan
   std::optional<double> map_update_us;        ///< mean wall time of inserting one scan
   std::optional<double> apf_query_us;         ///< mean wall time of one planner cycle
+  std::optional<long long> world_seed;        ///< generate.seed when the scenario drew its world
 
   std::string to_json() const;
   bool success() const { return status == "success"; }
@@ -86,5 +87,9 @@ std::string progress_bar(double fraction, double elapsed_s);
 /// is written under a temporary name and renamed, so that an interrupted write never leaves a
 /// partial file behind. Throws std::runtime_error naming the file it could not write.
 void write_outputs(const RunResult& result, const std::string& out_dir);
+
+/// Writes sc.resolved_yaml, the scenario file that flies `sc` again (its folders created when
+/// missing), as write_outputs writes its files. Throws std::runtime_error naming the file.
+void write_scenario(const scenario::Scenario& sc, const std::string& path);
 
 }  // namespace geoflight::sim

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -163,6 +164,14 @@ struct Scenario {
   double log_rate_hz = 100.0;
   std::uint64_t seed = 1;
   Faults faults;
+  /// Set when the file's `generate:` section drew the obstacles, start, goals and duration:
+  /// the world seed (generate.seed) they were drawn from.
+  std::optional<std::uint64_t> world_seed;
+  /// The scenario file that flies this scenario again: the file as read, with the --set
+  /// overrides applied and a `generate:` section replaced by what it drew
+  /// (`uav_sim --write-scenario`). Meshes the file names relative to its own folder are looked
+  /// for beside the written file first, then under data/.
+  std::string resolved_yaml;
 };
 
 /// Reads and validates a scenario. `overrides` are "key.path=value" strings applied to the

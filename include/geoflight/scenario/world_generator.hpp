@@ -25,6 +25,7 @@
 // A draw that breaks any of these is redrawn (the whole world, from the same generator
 // stream), up to max_world_draws times; then generate_world throws std::runtime_error.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -117,8 +118,24 @@ struct ConnectivityReport {
 
 ConnectivityReport check_connectivity(const Scenario& sc, const WorldGeneratorParams& p);
 
+/// One drawn obstacle as a scenario file states it (an `obstacles:` entry). Reading that entry
+/// rebuilds the generator's obstacle bit for bit (the generator builds it from these values
+/// with the reader's own arithmetic), so a written-out world flies as the drawn one.
+struct DrawnObstacle {
+  std::string type;  ///< "box", "cylinder" or "mesh"
+  std::string name;
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< box: center_m; cylinder: x, y of the axis; mesh: position_m
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();      ///< box only
+  double radius_m = 0.0;                                 ///< cylinder only
+  double height_m = 0.0;                                 ///< cylinder only
+  double yaw_deg = 0.0;                                  ///< box and mesh
+  double scale = 1.0;                                    ///< mesh only
+  std::string file;                                      ///< mesh only, relative to data/
+};
+
 struct GeneratedWorld {
   Scenario scenario;
+  std::vector<DrawnObstacle> drawn;  ///< scenario.obstacles as file entries, in the same order
   WorldKind kind = WorldKind::kCity;
   std::uint64_t seed = 0;
   int world_draws = 0;             ///< how many worlds were drawn before this one passed
@@ -128,8 +145,14 @@ struct GeneratedWorld {
   std::string describe() const;
 };
 
-/// Draws a world from `seed` (the same seed and parameters give the same scenario).
+/// Draws a world from `seed` (the same seed and parameters give the same scenario), on the
+/// shipped scenario of p.mission (see the top of this file).
 GeneratedWorld generate_world_detailed(const WorldGeneratorParams& p, std::uint64_t seed);
+
+/// The same on `base`: its vehicle, loop, mission settings, sensing and collision radius are
+/// kept; obstacles, start, goals, duration, name and seed are drawn as above. p.mission must be
+/// base's mission kind.
+GeneratedWorld generate_world_detailed(const WorldGeneratorParams& p, std::uint64_t seed, Scenario base);
 
 /// generate_world_detailed(p, seed).scenario
 Scenario generate_world(const WorldGeneratorParams& p, std::uint64_t seed);
