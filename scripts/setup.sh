@@ -44,13 +44,17 @@ geoflight_build() {
 }
 
 # geoflight_python_env VENV_DIR: a virtual environment (from Debian's python3) with geoflight
-# installed by `pip install .` from this tree, and numpy, pandas and pytest from PyPI. The
+# installed by `pip install .` from this tree, and from PyPI numpy, pandas, pytest and what the
+# campaigns use (PyYAML, matplotlib, pyarrow, Dask distributed). The
 # package's own build tree is build/pip/ (pyproject.toml), so that a second call rebuilds only
 # what changed.
 geoflight_python_env() {
   local venv="$1"
   [ -x "$venv/bin/python" ] || /usr/bin/python3 -m venv "$venv" >&2
-  "$venv/bin/python" -m pip install -q --disable-pip-version-check "numpy<2" pandas pytest pybind11-stubgen==2.5.5 >&2
+  # pyarrow 17: the last release that runs on NumPy 1 (see pyproject.toml on NumPy 2); Dask's
+  # distributed scheduler and workers for the campaign tests; matplotlib for campaign reports.
+  "$venv/bin/python" -m pip install -q --disable-pip-version-check "numpy<2" pandas pytest pybind11-stubgen==2.5.5 \
+    pyyaml matplotlib "pyarrow<18" "dask[distributed]" >&2
   # The compiler of geoflight_build (Python's sysconfig would name x86_64-linux-gnu-g++), so
   # that with GEOFLIGHT_CCACHE the world library's objects are the main build's cache hits.
   CXX="${CXX:-c++}" CMAKE_ARGS="${CMAKE_ARGS:-} ${GEOFLIGHT_CCACHE:+-DGEOFLIGHT_CCACHE=ON}" \
