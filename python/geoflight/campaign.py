@@ -392,7 +392,8 @@ def wilson(successes, n, z=1.959963984540054):
     d = 1 + z * z / n
     c = (p + z * z / (2 * n)) / d
     h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
-    return (max(0.0, c - h), min(1.0, c + h))
+    # At 0 or n successes the interval reaches 0 or 1 exactly (rounding would leave it a hair off).
+    return (0.0 if successes == 0 else max(0.0, c - h), 1.0 if successes == n else min(1.0, c + h))
 
 
 def _median(xs):
@@ -460,7 +461,8 @@ def _plots(records, groups, stats, out_dir):
     fig, ax = plt.subplots(figsize=(max(6, 0.9 * len(stats) + 2), 4))
     x = range(len(stats))
     rates = [s / n for _, n, s, _, _ in stats]
-    err = [[r - lo for r, (_, _, _, lo, _) in zip(rates, stats)], [hi - r for r, (_, _, _, _, hi) in zip(rates, stats)]]
+    err = [[max(0.0, r - lo) for r, (_, _, _, lo, _) in zip(rates, stats)],
+           [max(0.0, hi - r) for r, (_, _, _, _, hi) in zip(rates, stats)]]
     ax.bar(x, rates, color="#4c72b0")
     ax.errorbar(x, rates, yerr=err, fmt="none", ecolor="black", capsize=4)
     ax.set_xticks(list(x))

@@ -210,7 +210,7 @@ def test_bad_campaign_files_name_the_file_line_column_and_key(tmp_path, text, me
 
 
 def test_the_shipped_campaigns_load():
-    for name in ("paper_apf_gains.yaml", "generated_cities.yaml", "faults.yaml"):
+    for name in ("paper_apf_gains.yaml", "generated_cities.yaml", "faults.yaml", "lidar_faults.yaml"):
         c = campaign.load_campaign(os.path.join(DATA, "campaigns", name))
         assert c.flights()
     assert len(campaign.load_campaign(os.path.join(DATA, "campaigns", "generated_cities.yaml")).flights()) == 100
@@ -219,4 +219,8 @@ def test_the_shipped_campaigns_load():
 def test_wilson_interval():
     lo, hi = campaign.wilson(8, 10)
     assert lo == pytest.approx(0.4902, abs=1e-4) and hi == pytest.approx(0.9433, abs=1e-4)
-    assert campaign.wilson(0, 5)[0] == 0.0 and campaign.wilson(5, 5)[1] == 1.0
+    for n in range(1, 200):  # the ends exactly, and the rate always inside its interval
+        assert campaign.wilson(0, n)[0] == 0.0 and campaign.wilson(n, n)[1] == 1.0
+        for s in range(n + 1):
+            lo, hi = campaign.wilson(s, n)
+            assert lo <= s / n <= hi
