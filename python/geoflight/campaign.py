@@ -57,15 +57,18 @@ class _Reader:
     def value(node):
         return yaml.SafeLoader("").construct_document(node) if node is not None else None
 
-    @staticmethod
-    def items(node):
-        return [(k.value, k, v) for k, v in node.value]
+    def pairs(self, node, key, expected):
+        """(name, value node) of a mapping of scenario keys, or `expected` is what it was not."""
+        if not isinstance(node, yaml.MappingNode):
+            self.fail(node, key, expected)
+        return [(k.value, v) for k, v in node.value]
 
     def mapping(self, node, key, allowed):
         if not isinstance(node, yaml.MappingNode):
             self.fail(node, key, "a mapping of keys")
         out = {}
-        for name, knode, vnode in self.items(node):
+        for knode, vnode in node.value:
+            name = knode.value
             full = f"{key}.{name}" if key else name
             if allowed is not None and name not in allowed:
                 raise CampaignError(f"{self.where(knode)}: key '{full}': unknown key, expected one of: "
@@ -132,34 +135,28 @@ def load_campaign(path):
     if not isinstance(name, str):
         r.fail(top["name"], "name", "a string")
 
-    common = {}
-    if "set" in top:
-        if not isinstance(top["set"], yaml.MappingNode):
-            r.fail(top["set"], "set", "a mapping of scenario keys to values")
-        for k, knode, vnode in r.items(top["set"]):
-            common[k] = r.value(vnode)
+    def section(name, expected):  # an optional mapping of scenario keys
+        return r.pairs(top[name], name, expected) if name in top else []
+
+    def whole(x):
+        return isinstance(x, int) and not isinstance(x, bool) and x >= 0
+
+    common = {k: r.value(v) for k, v in section("set", "a mapping of scenario keys to values")}
     grid = {}
-    if "grid" in top:
-        if not isinstance(top["grid"], yaml.MappingNode):
-            r.fail(top["grid"], "grid", "a mapping of scenario keys to lists of values")
-        for k, knode, vnode in r.items(top["grid"]):
-            values = r.value(vnode)
-            if not isinstance(vnode, yaml.SequenceNode) or not values:
-                r.fail(vnode, f"grid.{k}", "a non-empty list of values")
-            grid[k] = values
+    for k, vnode in section("grid", "a mapping of scenario keys to lists of values"):
+        values = r.value(vnode)
+        if not isinstance(vnode, yaml.SequenceNode) or not values:
+            r.fail(vnode, f"grid.{k}", "a non-empty list of values")
+        grid[k] = values
     seeds = {}
-    if "seeds" in top:
-        if not isinstance(top["seeds"], yaml.MappingNode):
-            r.fail(top["seeds"], "seeds", "a mapping of seed keys to {first, count} or a list of integers")
-        for k, knode, vnode in r.items(top["seeds"]):
-            v = r.value(vnode)
-            if isinstance(v, list) and v and all(isinstance(x, int) and not isinstance(x, bool) and x >= 0 for x in v):
-                seeds[k] = v
-            elif isinstance(v, dict) and set(v) == {"first", "count"} and all(
-                    isinstance(v[x], int) and not isinstance(v[x], bool) and v[x] >= 0 for x in v) and v["count"] > 0:
-                seeds[k] = list(range(v["first"], v["first"] + v["count"]))
-            else:
-                r.fail(vnode, f"seeds.{k}", "{first: N, count: M} (M > 0) or a list of integers >= 0")
+    for k, vnode in section("seeds", "a mapping of seed keys to {first, count} or a list of integers"):
+        v = r.value(vnode)
+        if isinstance(v, list) and v and all(whole(x) for x in v):
+            seeds[k] = v
+        elif isinstance(v, dict) and set(v) == {"first", "count"} and all(whole(x) for x in v.values()) and v["count"]:
+            seeds[k] = list(range(v["first"], v["first"] + v["count"]))
+        else:
+            r.fail(vnode, f"seeds.{k}", "{first: N, count: M} (M > 0) or a list of integers >= 0")
     repetitions = 1
     if "repetitions" in top:
         repetitions = r.value(top["repetitions"])

@@ -7,10 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +16,7 @@
 #include "geoflight/scenario/scenario.hpp"
 #include "geoflight/scenario/world_generator.hpp"
 #include "process.hpp"
+#include "scenario_fingerprint.hpp"
 #include "temp_dir.hpp"
 
 using namespace geoflight;
@@ -28,30 +26,6 @@ using scenario::MissionKind;
 namespace {
 
 std::string data(const std::string& name) { return std::string(GEOFLIGHT_DATA_DIR) + "/" + name; }
-
-/// Every number the flight depends on in the drawn part of a scenario, at full precision.
-std::string world_fingerprint(const scenario::Scenario& sc) {
-  std::ostringstream s;
-  s.precision(17);
-  s << "T " << sc.duration_s << " start " << sc.start.p.transpose() << " R " << sc.start.R.row(0) << "\n";
-  for (const auto& g : sc.mission.goals) s << "goal " << g.transpose() << "\n";
-  for (const auto& o : sc.obstacles) {
-    s << o.name << ":";
-    if (const auto* c = std::get_if<world::CylinderSpec>(&o.shape)) {
-      s << " cyl " << c->x_m << " " << c->y_m << " " << c->radius_m << " " << c->height_m << " " << c->base_z_m;
-    } else if (const auto* b = std::get_if<world::BoxSpec>(&o.shape)) {
-      s << " box " << b->center_m.transpose() << " " << b->size_m.transpose() << " " << b->R.row(0) << " "
-        << b->R.row(1) << " " << b->R.row(2);
-    } else {
-      const auto& m = std::get<world::MeshShape>(o.shape);
-      s << " mesh " << m.source << " " << m.closed << " " << m.mesh.vertices.size();
-      for (const auto& v : m.mesh.vertices) s << " " << v.transpose();
-      for (const auto& t : m.mesh.triangles) s << " " << t.transpose();
-    }
-    s << "\n";
-  }
-  return s.str();
-}
 
 const char* const kBase = R"(frame: NED
 name: gen
@@ -72,13 +46,6 @@ std::string error_of(const std::string& text) {
   return "no error";
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 }  // namespace
 
 TEST(GenerateSection, DrawsTheGeneratorsWorldOnTheFilesOwnSettings) {
@@ -97,15 +64,15 @@ TEST(GenerateSection, DrawsTheGeneratorsWorldOnTheFilesOwnSettings) {
   // generator's guarantees.
   const scenario::WorldGeneratorParams p = scenario::WorldGeneratorParams::city(MissionKind::kApfOnline);
   const scenario::GeneratedWorld g = scenario::generate_world_detailed(p, 5);
-  EXPECT_EQ(world_fingerprint(a), world_fingerprint(g.scenario));
+  EXPECT_EQ(test::world_fingerprint(a), test::world_fingerprint(g.scenario));
   EXPECT_TRUE(scenario::check_connectivity(a, p).ok());
   EXPECT_GE(a.mission.goals.size(), 2u);
   EXPECT_GE(a.obstacles.size(), 1u);
 
-  EXPECT_EQ(world_fingerprint(a),
-            world_fingerprint(scenario::load_scenario(data("generated_city.yaml"), {"generate.seed=5"})));
-  EXPECT_NE(world_fingerprint(a),
-            world_fingerprint(scenario::load_scenario(data("generated_city.yaml"), {"generate.seed=6"})));
+  EXPECT_EQ(test::world_fingerprint(a),
+            test::world_fingerprint(scenario::load_scenario(data("generated_city.yaml"), {"generate.seed=5"})));
+  EXPECT_NE(test::world_fingerprint(a),
+            test::world_fingerprint(scenario::load_scenario(data("generated_city.yaml"), {"generate.seed=6"})));
   // A duration the file sets is kept; without one it is the generator's.
   EXPECT_EQ(a.duration_s, g.scenario.duration_s);
   const scenario::Scenario fixed =
@@ -125,7 +92,7 @@ TEST(GenerateSection, TheScenarioAsFlownReadsBackIdenticalAndFliesTheSameFlight)
     sim::write_scenario(drawn, written.string());
     const scenario::Scenario again = scenario::load_scenario(written.string());
     EXPECT_FALSE(again.world_seed) << file;
-    EXPECT_EQ(world_fingerprint(drawn), world_fingerprint(again)) << file;
+    EXPECT_EQ(test::world_fingerprint(drawn), test::world_fingerprint(again)) << file;
     sim::RunOptions opts;
     opts.duration_s = 4.0;  // off the ground and into the obstacles' influence
     const sim::RunResult a = sim::run(drawn, opts), b = sim::run(again, opts);
@@ -148,9 +115,9 @@ TEST(GenerateSection, UavSimWritesTheScenarioItDrewAndItsReplayGivesTheSameSumma
       {GEOFLIGHT_UAV_SIM, "--quiet", "--scenario", written.string(), "--out", (tmp.path() / "b").string()}, 300);
   ASSERT_TRUE(replay.exited);
   EXPECT_EQ(first.code, replay.code);
-  EXPECT_EQ(read_text(tmp.path() / "a" / "log.csv"), read_text(tmp.path() / "b" / "log.csv"));
-  nlohmann::json sa = nlohmann::json::parse(read_text(tmp.path() / "a" / "summary.json"));
-  nlohmann::json sb = nlohmann::json::parse(read_text(tmp.path() / "b" / "summary.json"));
+  EXPECT_EQ(read_file(tmp.path() / "a" / "log.csv"), read_file(tmp.path() / "b" / "log.csv"));
+  nlohmann::json sa = nlohmann::json::parse(read_file(tmp.path() / "a" / "summary.json"));
+  nlohmann::json sb = nlohmann::json::parse(read_file(tmp.path() / "b" / "summary.json"));
   EXPECT_EQ(sa["world_seed"], 4);
   EXPECT_TRUE(sb["world_seed"].is_null());
   for (const char* clock : {"wall_time_s", "real_time_factor", "control_step_us", "world_seed"}) {

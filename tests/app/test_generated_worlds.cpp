@@ -26,6 +26,7 @@
 #include "geoflight/runner/runner.hpp"
 #include "geoflight/world/obstacle_world.hpp"
 #include "log_table.hpp"
+#include "scenario_fingerprint.hpp"
 
 using namespace geoflight;
 using scenario::MissionKind;
@@ -63,26 +64,9 @@ WorldGeneratorParams params(WorldKind kind, MissionKind mission) {
 }
 
 /// Every number that defines the world, at full precision.
+/// The name and seed, and the drawn world.
 std::string fingerprint(const scenario::Scenario& sc) {
-  std::ostringstream s;
-  s.precision(17);
-  s << sc.name << " T " << sc.duration_s << " seed " << sc.seed << " start " << sc.start.p.transpose() << "\n";
-  for (const auto& g : sc.mission.goals) s << "goal " << g.transpose() << "\n";
-  for (const auto& o : sc.obstacles) {
-    s << o.name << ":";
-    if (const auto* c = std::get_if<world::CylinderSpec>(&o.shape)) {
-      s << " cyl " << c->x_m << " " << c->y_m << " " << c->radius_m << " " << c->height_m << " " << c->base_z_m;
-    } else if (const auto* b = std::get_if<world::BoxSpec>(&o.shape)) {
-      s << " box " << b->center_m.transpose() << " " << b->size_m.transpose() << " " << b->R.row(0) << " "
-        << b->R.row(1);
-    } else {
-      const auto& m = std::get<world::MeshShape>(o.shape);
-      s << " mesh " << m.source << " " << m.mesh.vertices.size();
-      for (const auto& v : m.mesh.vertices) s << " " << v.transpose();
-    }
-    s << "\n";
-  }
-  return s.str();
+  return sc.name + " seed " + std::to_string(sc.seed) + "\n" + test::world_fingerprint(sc);
 }
 
 /// Lowest point (most negative z) of an obstacle: its top in NED.
