@@ -1,4 +1,4 @@
-"""Campaigns: many flights of one scenario over a grid of overrides and a set of seeds, on this
+"""Campaigns: many flights of a scenario over a grid of overrides and a set of seeds, on this
 machine's cores or on a Dask cluster, with one results table and a report (docs/campaigns.md).
 
     python -m geoflight.campaign data/campaigns/generated_cities.yaml --out out/cities
@@ -82,30 +82,35 @@ class _Reader:
 class Campaign:
     """A campaign file, read and checked: what to fly (`flights()`) and what to keep."""
 
-    def __init__(self, path, name, scenario, common, grid, seeds, repetitions, keep):
-        self.path, self.name, self.scenario = path, name, scenario
+    def __init__(self, path, name, scenarios, common, grid, seeds, repetitions, keep):
+        # scenarios: (as the file writes it, the path to load) of each base scenario.
+        self.path, self.name, self.scenarios = path, name, scenarios
         self.common, self.grid, self.seeds, self.repetitions, self.keep = common, grid, seeds, repetitions, keep
 
     def flights(self):
-        """Every flight: (flight_id, configuration, draw, overrides), in a fixed order."""
+        """Every flight: (flight_id, configuration, draw, overrides, scenario path), in a fixed
+        order. With several base scenarios, the configuration names its scenario as written."""
         grid_keys, seed_keys = list(self.grid), list(self.seeds)
         out = []
-        for combo in itertools.product(*(self.grid[k] for k in grid_keys)):
-            configuration = dict(zip(grid_keys, combo))
-            for draw_values in itertools.product(*(self.seeds[k] for k in seed_keys)):
-                for rep in range(1, self.repetitions + 1):
-                    draw = dict(zip(seed_keys, draw_values))
-                    if self.repetitions > 1:
-                        draw["simulator.seed"] = rep
-                    overrides = {**self.common, **configuration, **draw}
-                    out.append((flight_id(overrides), configuration, draw, overrides))
+        for written, path in self.scenarios:
+            for combo in itertools.product(*(self.grid[k] for k in grid_keys)):
+                configuration = dict(zip(grid_keys, combo))
+                if len(self.scenarios) > 1:
+                    configuration = {"scenario": written, **configuration}
+                for draw_values in itertools.product(*(self.seeds[k] for k in seed_keys)):
+                    for rep in range(1, self.repetitions + 1):
+                        draw = dict(zip(seed_keys, draw_values))
+                        if self.repetitions > 1:
+                            draw["simulator.seed"] = rep
+                        overrides = {**self.common, **dict(zip(grid_keys, combo)), **draw}
+                        out.append((flight_id(written, overrides), configuration, draw, overrides, path))
         return out
 
 
-def flight_id(overrides):
-    """16 hex digits of SHA-1 over the overrides as canonical JSON: the same flight has the same
-    id in every run, on every machine."""
-    text = json.dumps(overrides, sort_keys=True, separators=(",", ":"))
+def flight_id(scenario, overrides):
+    """16 hex digits of SHA-1 over the base scenario (as the campaign file writes it) and the
+    overrides, as canonical JSON: the same flight has the same id in every run, on every machine."""
+    text = json.dumps({"scenario": scenario, "overrides": overrides}, sort_keys=True, separators=(",", ":"))
     return hashlib.sha1(text.encode()).hexdigest()[:16]
 
 
@@ -128,9 +133,11 @@ def load_campaign(path):
     top = r.mapping(r.root, "", _TOP_KEYS)
     if "scenario" not in top:
         raise CampaignError(f"{path}:1:1: key 'scenario': expected the base scenario file (required)")
-    scenario = r.value(top["scenario"])
-    if not isinstance(scenario, str) or not scenario:
-        r.fail(top["scenario"], "scenario", "a scenario file name")
+    written = r.value(top["scenario"])
+    written = [written] if isinstance(written, str) else written
+    if not isinstance(written, list) or not written or not all(isinstance(x, str) and x for x in written) or len(
+            set(written)) != len(written):
+        r.fail(top["scenario"], "scenario", "a scenario file name, or a list of different ones")
     name = r.value(top["name"]) if "name" in top else os.path.splitext(os.path.basename(path))[0]
     if not isinstance(name, str):
         r.fail(top["name"], "name", "a string")
@@ -175,16 +182,16 @@ def load_campaign(path):
     if repetitions > 1 and "simulator.seed" in {**grid, **seeds, **common}:
         r.fail(top["repetitions"], "repetitions", "1 when simulator.seed is set elsewhere (repetitions set it)")
 
-    c = Campaign(os.path.abspath(path), name, _resolve_scenario(scenario, path), common, grid, seeds, repetitions,
-                 keep)
+    c = Campaign(os.path.abspath(path), name, [(w, _resolve_scenario(w, path)) for w in written], common, grid,
+                 seeds, repetitions, keep)
     # Each configuration (and the first draw) loads: a bad key or value is a campaign error now.
     import geoflight
 
     first_draw = {k: v[0] for k, v in seeds.items()}
-    for combo in itertools.product(*grid.values()):
+    for (_, scenario), combo in itertools.product(c.scenarios, itertools.product(*grid.values())):
         overrides = {**common, **dict(zip(grid, combo)), **first_draw}
         try:
-            geoflight.load_scenario(c.scenario, overrides)
+            geoflight.load_scenario(scenario, overrides)
         except geoflight.ScenarioError as e:
             node = top.get("grid") or top.get("set") or top.get("seeds") or top["scenario"]
             raise CampaignError(f"{r.where(node)}: a flight of this campaign does not load: {e}") from None
@@ -248,9 +255,13 @@ class _Store:
 
 
 def _label(configuration, campaign):
-    """'k_a=0.5, eta0_m=2.5': the grid values in the campaign file's order."""
-    return ", ".join(f"{k.split('.')[-1]}={json.dumps(configuration[k])}" for k in campaign.grid
-                     if k in configuration) or "base"
+    """'k_a=0.5, eta0_m=2.5': the grid values in the campaign file's order, after the base
+    scenario's name when there are several."""
+    values = ", ".join(f"{k.split('.')[-1]}={json.dumps(configuration[k])}" for k in campaign.grid if k in configuration)
+    if "scenario" in configuration:
+        stem = os.path.splitext(os.path.basename(configuration["scenario"]))[0]
+        return f"{stem}: {values}" if values else stem
+    return values or "base"
 
 
 def _progress(done, total, failed, started, stream):
@@ -298,18 +309,18 @@ def run_campaign(campaign, out_dir, scheduler=None, workers=None, progress=True,
             from dask.distributed import Client, as_completed
 
             with Client(scheduler) as client:
-                futures = [client.submit(fly, campaign.scenario, f[3], campaign.keep, key=f"flight-{f[0]}",
+                futures = [client.submit(fly, f[4], f[3], campaign.keep, key=f"flight-{f[0]}",
                                          pure=False, retries=0) for f in todo]
                 for fut in as_completed(futures):
                     fid = fut.key.split("-", 1)[1]
-                    _, configuration, draw, _ = by_id[fid]
+                    _, configuration, draw, _, _ = by_id[fid]
                     record(fid, configuration, draw, fut.result())
         else:
             n = workers or os.cpu_count() or 1
             with concurrent.futures.ThreadPoolExecutor(max_workers=n) as pool:
-                futures = {pool.submit(fly, campaign.scenario, f[3], campaign.keep): f for f in todo}
+                futures = {pool.submit(fly, f[4], f[3], campaign.keep): f for f in todo}
                 for fut in concurrent.futures.as_completed(futures):
-                    fid, configuration, draw, _ = futures[fut]
+                    fid, configuration, draw, _, _ = futures[fut]
                     record(fid, configuration, draw, fut.result())
     finally:
         store.close()
@@ -345,7 +356,8 @@ def rows(records, campaign):
                 summary_keys.append(k)
     out = []
     for rec in records:
-        row = {"flight_id": rec["flight_id"], "configuration": _label(rec["configuration"], campaign)}
+        row = {"flight_id": rec["flight_id"], "configuration": _label(rec["configuration"], campaign),
+               "base_scenario": rec["configuration"].get("scenario", campaign.scenarios[0][0])}
         for k in campaign.grid:
             v = rec["configuration"].get(k)
             row[k] = v if isinstance(v, (int, float, str, bool)) or v is None else json.dumps(v)
@@ -408,7 +420,7 @@ def write_report(records, campaign, out_dir, wall_s=None, flown=None):
     for rec in records:
         groups.setdefault(_label(rec["configuration"], campaign), []).append(rec)
     lines = [f"# Campaign {campaign.name}", "",
-             f"Base scenario `{os.path.basename(campaign.scenario)}`; {len(records)} flights in "
+             f"Base scenario {', '.join(f'`{w}`' for w, _ in campaign.scenarios)}; {len(records)} flights in "
              f"{len(groups)} configuration(s)."]
     if wall_s is not None and flown:
         lines.append(f"This run flew {flown} of them in {wall_s:.1f} s ({3600 * flown / wall_s:.0f} flights per hour).")

@@ -60,7 +60,7 @@ def test_a_local_campaign_records_every_flight_once_and_resumes(tmp_path):
     assert len(t) == 8
     # Each row is the flight its overrides fly, through the package as through uav_sim.
     one = next(f for f in flights if f[1] == {"mission.apf.k_a": 0.5, "mission.apf.eta0_m": 2.5})
-    direct = geoflight.load_scenario(c.scenario, one[3]).run().summary
+    direct = geoflight.load_scenario(one[4], one[3]).run().summary
     row = t[one[0]]
     for k in ("status", "min_clearance_m", "rms_position_error_m", "sim_time_s"):
         assert row[k] == str(direct[k]), k
@@ -197,6 +197,7 @@ seeds:
     ("scenario: free_flight.yaml\ngrid: {controller.K_q: [1]}\n", r"c.yaml:2:7: a flight of this campaign does not load: .*controller.K_q"),
     ("scenario: free_flight.yaml\ngrid: {controller.K_p: [[1, 2]]}\n", r"does not load: .*controller.K_p"),
     ("scenario: nowhere.yaml\n", r"does not load: .*nowhere.yaml"),
+    ("scenario: [free_flight.yaml, free_flight.yaml]\n", r"c.yaml:1:11: key 'scenario': expected a scenario file name, or a list"),
     ("scenario: [free_flight.yaml\n", r"c.yaml:2:1: not valid YAML"),
     ("- scenario\n", r"c.yaml:1:1: expected a mapping"),
 ])
@@ -207,6 +208,27 @@ def test_bad_campaign_files_name_the_file_line_column_and_key(tmp_path, text, me
     r = subprocess.run([sys.executable, "-m", "geoflight.campaign", path, "--out", str(tmp_path / "o")],
                        capture_output=True, text=True)
     assert r.returncode == 2 and r.stderr.startswith("geoflight.campaign: "), r.stderr
+
+
+def test_a_campaign_over_several_scenarios_flies_each_configuration_on_each(tmp_path):
+    text = f"""scenario: [{DATA}/gazebo_offline.yaml, {DATA}/simulink_offline.yaml]
+set: {{plant.actuators: rotors}}
+grid:
+  faults.rotors: [[], [{{rotor: 1, effectiveness: 0.6, start_s: 10}}]]
+"""
+    c = campaign.load_campaign(write(tmp_path, text))
+    flights = c.flights()
+    assert len(flights) == 4 and len({f[0] for f in flights}) == 4
+    out = str(tmp_path / "out")
+    campaign.run_campaign(c, out, progress=False)
+    rows = table(out)
+    assert sorted(r["scenario"] for r in rows.values()) == ["gazebo_offline"] * 2 + ["simulink_offline"] * 2
+    assert {r["configuration"] for r in rows.values()} == {
+        "gazebo_offline: rotors=[]", 'gazebo_offline: rotors=[{"rotor": 1, "effectiveness": 0.6, "start_s": 10}]',
+        "simulink_offline: rotors=[]", 'simulink_offline: rotors=[{"rotor": 1, "effectiveness": 0.6, "start_s": 10}]'}
+    for f in flights:
+        expected = geoflight.load_scenario(f[4], f[3]).run().summary
+        assert rows[f[0]]["min_clearance_m"] == str(expected["min_clearance_m"])
 
 
 def test_the_shipped_campaigns_load():
