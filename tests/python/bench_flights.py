@@ -1,14 +1,17 @@
 """Flights through the Python package against uav_sim, and flights in threads.
 
-Prints one line per measure (medians over alternating repetitions):
-  package_vs_uav_sim_<scenario> <ratio of real-time factors, package / uav_sim>
-  threads_4_over_1 <wall time of 4 flights in 4 threads / wall time of 1 flight>
+Prints one line per measure:
+  package_vs_uav_sim_<scenario> <ratio of the best real-time factors, package / uav_sim>
+      (and the ratio of the medians, over alternating repetitions)
+  threads_4_over_1 <median wall time of 4 flights in 4 threads / of 1 flight>
 Run by ctest (label benchmark) with GEOFLIGHT_UAV_SIM set; `--quick` takes one repetition.
 
 Each repetition of either side is a fresh process: on the reference machine (a 2-vCPU EPYC VM)
 a process draws a speed at its start that holds for its life and differs by up to 1.4x between
-processes (neither address-space randomisation, the hash seed nor the CPU sets it), so flights
-repeated inside one process would compare one draw against several.
+processes (neither address-space randomisation, the hash seed nor the CPU sets it). With the
+draws two-valued, a median of 5 or 15 processes lands on either value (ratios of medians of
+0.85-1.44 were measured for the same two builds), while the best of them is each side's speed
+in the fast draw: the best is the comparison, the median is printed beside it.
 """
 
 import json
@@ -45,9 +48,11 @@ def main():
         for _ in range(reps * (3 if name == "free_flight.yaml" else 1)):
             package.append(package_rtf(name))
             cli.append(uav_sim_rtf(uav_sim, name, out))
-        ratio = statistics.median(package) / statistics.median(cli)
-        print(f"package_vs_uav_sim_{name.removesuffix('.yaml')} {ratio:.3f}  "
-              f"(real-time factor {statistics.median(package):.0f} against {statistics.median(cli):.0f})")
+        best = max(package) / max(cli)
+        median = statistics.median(package) / statistics.median(cli)
+        print(f"package_vs_uav_sim_{name.removesuffix('.yaml')} {best:.3f}  (best real-time factor "
+              f"{max(package):.0f} against {max(cli):.0f}; medians {statistics.median(package):.0f} against "
+              f"{statistics.median(cli):.0f}, ratio {median:.3f}; {len(cli)} processes each)")
 
     sc = geoflight.load_scenario("gazebo_offline.yaml")
     ones, fours = [], []
