@@ -1,17 +1,28 @@
 // generate: a world drawn by the generator (world_generator.hpp) instead of obstacles, start
 // and goals written out; the keys are WorldGeneratorParams' fields, named as there.
 
+#include <algorithm>
 #include <charconv>
 #include <stdexcept>
+#include <type_traits>
 
 #include "section_readers.hpp"
 
 namespace geoflight::scenario::detail {
 namespace {
 
-/// `hi_key` >= `lo_key`, reported at `hi_key`.
-void require_order(const Section& g, const char* lo_key, double lo, const char* hi_key, double hi) {
-  if (!(hi >= lo)) g.fail(hi_key, std::string("a value >= ") + lo_key + " (" + std::to_string(lo) + ")");
+/// A [<name>_min<unit>, <name>_max<unit>] pair within [lo, hi]: the max defaults to at least the
+/// min, and a max below the min is reported at the max's key.
+template <class T>
+void read_range(const Section& g, const std::string& name, const char* unit, T& min, T& max, double lo, double hi) {
+  const std::string min_key = name + "_min" + unit, max_key = name + "_max" + unit;
+  auto read = [&](const std::string& key, T fallback) -> T {
+    if constexpr (std::is_same_v<T, int>) return g.integer_or(key, fallback, static_cast<int>(lo), static_cast<int>(hi));
+    else return g.number_or(key, fallback, lo, hi);
+  };
+  min = read(min_key, min);
+  max = read(max_key, std::max(max, min));
+  if (!(max >= min)) g.fail(max_key, "a value >= " + min_key + " (" + std::to_string(min) + ")");
 }
 
 }  // namespace
@@ -38,9 +49,7 @@ WorldGeneratorParams read_generate(const Section& g, MissionKind mission) {
                         name_of(mission) + ")");
   WorldGeneratorParams p = world == "city" ? WorldGeneratorParams::city(mission) : WorldGeneratorParams::forest(mission);
   p.extent_m = g.number_or("extent_m", p.extent_m, 1.0, 1e4);
-  p.obstacles_min = g.integer_or("obstacles_min", p.obstacles_min, 0, 100000);
-  p.obstacles_max = g.integer_or("obstacles_max", std::max(p.obstacles_max, p.obstacles_min), 0, 100000);
-  require_order(g, "obstacles_min", p.obstacles_min, "obstacles_max", p.obstacles_max);
+  read_range(g, "obstacles", "", p.obstacles_min, p.obstacles_max, 0, 100000);
   p.min_gap_m = g.number_or("min_gap_m", p.min_gap_m, 0, 1e3);
   p.placement_attempts = g.integer_or("placement_attempts", p.placement_attempts, 1, 1000000);
   p.obstacle_top_above_flight_m = g.number_or("obstacle_top_above_flight_m", p.obstacle_top_above_flight_m, 0, 1e3);
@@ -48,30 +57,13 @@ WorldGeneratorParams read_generate(const Section& g, MissionKind mission) {
   p.city_cylinder_share = g.number_or("city_cylinder_share", p.city_cylinder_share, 0, 1);
   if (p.city_box_share + p.city_cylinder_share > 1.0)
     g.fail("city_cylinder_share", "a share <= 1 - city_box_share (the rest are meshes)");
-  p.box_side_min_m = g.number_or("box_side_min_m", p.box_side_min_m, 1e-3, 1e3);
-  p.box_side_max_m = g.number_or("box_side_max_m", std::max(p.box_side_max_m, p.box_side_min_m), 1e-3, 1e3);
-  require_order(g, "box_side_min_m", p.box_side_min_m, "box_side_max_m", p.box_side_max_m);
-  p.building_height_min_m = g.number_or("building_height_min_m", p.building_height_min_m, 1e-3, 1e3);
-  p.building_height_max_m =
-      g.number_or("building_height_max_m", std::max(p.building_height_max_m, p.building_height_min_m), 1e-3, 1e3);
-  require_order(g, "building_height_min_m", p.building_height_min_m, "building_height_max_m", p.building_height_max_m);
-  p.city_cylinder_radius_min_m = g.number_or("city_cylinder_radius_min_m", p.city_cylinder_radius_min_m, 1e-3, 1e3);
-  p.city_cylinder_radius_max_m = g.number_or(
-      "city_cylinder_radius_max_m", std::max(p.city_cylinder_radius_max_m, p.city_cylinder_radius_min_m), 1e-3, 1e3);
-  require_order(g, "city_cylinder_radius_min_m", p.city_cylinder_radius_min_m, "city_cylinder_radius_max_m",
-                p.city_cylinder_radius_max_m);
-  p.tree_radius_min_m = g.number_or("tree_radius_min_m", p.tree_radius_min_m, 1e-3, 1e3);
-  p.tree_radius_max_m = g.number_or("tree_radius_max_m", std::max(p.tree_radius_max_m, p.tree_radius_min_m), 1e-3, 1e3);
-  require_order(g, "tree_radius_min_m", p.tree_radius_min_m, "tree_radius_max_m", p.tree_radius_max_m);
-  p.tree_height_min_m = g.number_or("tree_height_min_m", p.tree_height_min_m, 1e-3, 1e3);
-  p.tree_height_max_m = g.number_or("tree_height_max_m", std::max(p.tree_height_max_m, p.tree_height_min_m), 1e-3, 1e3);
-  require_order(g, "tree_height_min_m", p.tree_height_min_m, "tree_height_max_m", p.tree_height_max_m);
-  p.altitude_min_m = g.number_or("altitude_min_m", p.altitude_min_m, 1e-3, 1e3);
-  p.altitude_max_m = g.number_or("altitude_max_m", std::max(p.altitude_max_m, p.altitude_min_m), 1e-3, 1e3);
-  require_order(g, "altitude_min_m", p.altitude_min_m, "altitude_max_m", p.altitude_max_m);
-  p.goals_min = g.integer_or("goals_min", p.goals_min, 1, 1000);
-  p.goals_max = g.integer_or("goals_max", std::max(p.goals_max, p.goals_min), 1, 1000);
-  require_order(g, "goals_min", p.goals_min, "goals_max", p.goals_max);
+  read_range(g, "box_side", "_m", p.box_side_min_m, p.box_side_max_m, 1e-3, 1e3);
+  read_range(g, "building_height", "_m", p.building_height_min_m, p.building_height_max_m, 1e-3, 1e3);
+  read_range(g, "city_cylinder_radius", "_m", p.city_cylinder_radius_min_m, p.city_cylinder_radius_max_m, 1e-3, 1e3);
+  read_range(g, "tree_radius", "_m", p.tree_radius_min_m, p.tree_radius_max_m, 1e-3, 1e3);
+  read_range(g, "tree_height", "_m", p.tree_height_min_m, p.tree_height_max_m, 1e-3, 1e3);
+  read_range(g, "altitude", "_m", p.altitude_min_m, p.altitude_max_m, 1e-3, 1e3);
+  read_range(g, "goals", "", p.goals_min, p.goals_max, 1, 1000);
   p.goal_clearance_m = g.number_or("goal_clearance_m", p.goal_clearance_m, 0, 1e3);
   p.edge_margin_m = g.number_or("edge_margin_m", p.edge_margin_m, 0, 1e3);
   if (!(2.0 * p.edge_margin_m < p.extent_m)) g.fail("edge_margin_m", "a margin below half of extent_m");
