@@ -90,6 +90,14 @@ class AllocatorT {
     w2_ok_hi_ = w2_max_ + tol;
     at_limit_ = S(2) * tol;  // headroom within [w2_min + tol, w2_max - tol]
     per_newton_ = inverse_.col(0);  // all > 0 (check)
+    // The limited path's per-rotor quotients, once: it then multiplies where it divided (up to
+    // 48 divisions a call, most of its time, in a saturating flight).
+    for (int i = 0; i < kRotors; ++i) {
+      const double c = A_inv(i, 3);
+      inv_per_newton_(i) = static_cast<S>(1.0 / c);
+      u_lo_rotor_(i) = static_cast<S>(double(w2_min_(i)) / c);
+      u_hi_rotor_(i) = static_cast<S>(double(w2_max_(i)) / c);
+    }
     // Thrust range reachable with zero torque: every rotor's w^2 = u_T * per_newton_ in range.
     thrust_min_N_ = S(0);
     thrust_max_N_ = std::numeric_limits<S>::infinity();
@@ -206,41 +214,52 @@ class AllocatorT {
 
   /// Largest s in [0, 1] such that some thrust u puts w2_min <= u c + s d <= w2_max (c =
   /// per_newton_ > 0), with the interval [u_lo, u_hi] of such thrusts at that s. Exact: each
-  /// rotor bounds u from both sides, and every (lower i, upper j) pair bounds s linearly.
+  /// rotor bounds u from both sides, (lo_i - s q_i) <= u <= (hi_j - s q_j) with lo, hi the
+  /// rotor's thrust bounds u_lo_rotor_, u_hi_rotor_ and q = d / c, so every (i, j) pair bounds
+  /// s by (hi_j - lo_i) / (q_j - q_i) when q_j > q_i.
   S roll_pitch_fraction(const RotorVector& d, S& u_lo, S& u_hi) const noexcept {
-    S s = S(1);
+    const RotorVector q = d.cwiseProduct(inv_per_newton_);
+    Fraction s;
     for (int i = 0; i < kRotors; ++i) {
-      for (int j = 0; j < kRotors; ++j) {
-        // (w2_min_i - s d_i) / c_i <= (w2_max_j - s d_j) / c_j
-        const S alpha = d(j) / per_newton_(j) - d(i) / per_newton_(i);
-        const S beta = w2_max_(j) / per_newton_(j) - w2_min_(i) / per_newton_(i);
-        if (alpha > S(0)) s = std::min(s, beta / alpha);
-      }
+      for (int j = 0; j < kRotors; ++j) s.bound(u_hi_rotor_(j) - u_lo_rotor_(i), q(j) - q(i));
     }
-    s = std::max(s, S(0));
+    const S s_ = std::max(s.value(), S(0));
     u_lo = -std::numeric_limits<S>::infinity();
     u_hi = std::numeric_limits<S>::infinity();
     for (int i = 0; i < kRotors; ++i) {
-      u_lo = std::max(u_lo, (w2_min_(i) - s * d(i)) / per_newton_(i));
-      u_hi = std::min(u_hi, (w2_max_(i) - s * d(i)) / per_newton_(i));
+      u_lo = std::max(u_lo, u_lo_rotor_(i) - s_ * q(i));
+      u_hi = std::min(u_hi, u_hi_rotor_(i) - s_ * q(i));
     }
     if (u_lo > u_hi) u_lo = u_hi = S(0.5) * (u_lo + u_hi);  // round-off at the optimum
-    return s;
+    return s_;
   }
 
   /// Largest s in [0, 1] with w2_min <= x + s d <= w2_max for every rotor (x is feasible).
   S feasible_fraction(const RotorVector& x, const RotorVector& d) const noexcept {
-    S s = S(1);
+    Fraction s;
     for (int i = 0; i < kRotors; ++i) {
-      if (d(i) > S(0)) s = std::min(s, (w2_max_(i) - x(i)) / d(i));
-      else if (d(i) < S(0)) s = std::min(s, (w2_min_(i) - x(i)) / d(i));
+      if (d(i) > S(0)) s.bound(w2_max_(i) - x(i), d(i));
+      else if (d(i) < S(0)) s.bound(x(i) - w2_min_(i), -d(i));
     }
-    return std::max(s, S(0));
+    return std::max(s.value(), S(0));
   }
+
+  /// min(1, b_k / a_k) over the bounds with a_k > 0, kept as one fraction num / den (den > 0)
+  /// and compared by cross-multiplication: one division at the end instead of one a bound.
+  struct Fraction {
+    S num = S(1), den = S(1);
+    void bound(S b, S a) noexcept {
+      // b / a < num / den; false for a NaN, as min() with a NaN quotient was.
+      if (a > S(0) && b * den < num * a) num = b, den = a;
+    }
+    S value() const noexcept { return num / den; }
+  };
 
   Matrix4 A_;
   Matrix4 inverse_;  ///< A^-1 with its columns in the Wrench's order u_T, tau_x, tau_y, tau_z
   RotorVector w2_min_, w2_max_, per_newton_;
+  RotorVector inv_per_newton_;         ///< 1 / per_newton_
+  RotorVector u_lo_rotor_, u_hi_rotor_;  ///< w2_min / per_newton_, w2_max / per_newton_: N of total thrust
   RotorVector w2_ok_lo_, w2_ok_hi_;    ///< feasible within these, allowing for round-off
   RotorVector at_limit_;               ///< headroom at or below this: the rotor is at its limit
   S thrust_min_N_ = S(0), thrust_max_N_ = S(0);
