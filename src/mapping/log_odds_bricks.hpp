@@ -4,11 +4,14 @@
 // Why: a scan visits ~50 000 voxels along its clearing rays, most of them already clamped
 // free. Asking the octree whether a voxel would change costs a 16-level descent; asking a
 // brick costs an index (consecutive ray steps stay in one brick). The map writes to the
-// octree only the voxels whose value changes (occupancy_map.cpp), so the copy is exact:
-// every voxel it holds has the octree's value, and every voxel it lacks is unknown there.
+// octree only the voxels whose value changes, and only when the octree is next read
+// (occupancy_map.cpp), so the copy is exact: once those are written, every voxel it holds
+// has the octree's value, and every voxel it lacks is unknown there.
 //
 // Each brick also keeps a bit per voxel saying whether this scan already visited it, so a
-// scan updates a voxel at most once without a per-scan set of keys.
+// scan updates a voxel at most once without a per-scan set of keys, and one saying whether
+// the voxel changed since the octree was last written, so that it is listed for the write
+// once however many scans change it.
 
 #include <algorithm>
 #include <cmath>
@@ -32,10 +35,24 @@ class LogOddsBricks {
   struct Cell {
     float* log_odds;               ///< its value (NaN: unknown)
     std::uint64_t* clamped_word;   ///< its word of the brick's clamped-free bits
-    std::uint64_t bit;             ///< its bit in that word
+    std::uint64_t* pending_word;   ///< its word of the brick's pending bits
+    std::uint64_t bit;             ///< its bit in those words
+    std::uint32_t brick, voxel;    ///< where it is, for voxel_value() and clear_pending()
     /// Records whether its value now sits at the lower clamp (a miss cannot change it).
     void set_clamped_free(bool clamped) const noexcept { *clamped_word = clamped ? (*clamped_word | bit) : (*clamped_word & ~bit); }
+    /// Marks it changed since the octree was last written; true if it was not already.
+    bool mark_pending() const noexcept {
+      const bool was = (*pending_word & bit) != 0;
+      *pending_word |= bit;
+      return !was;
+    }
   };
+
+  /// A voxel's value and its pending mark by the indices of its Cell.
+  float voxel_value(std::uint32_t brick, std::uint32_t voxel) const noexcept { return bricks_[brick]->log_odds[voxel]; }
+  void clear_pending(std::uint32_t brick, std::uint32_t voxel) noexcept {
+    marks_[brick].pending[voxel >> 6] &= ~(std::uint64_t{1} << (voxel & 63u));
+  }
 
   /// Marks voxel key (x, y, z) (octomap keys, 16 bits each) visited in this visit, creating
   /// it unknown if absent. True, with the voxel in `cell`, on its first visit, unless it is a
@@ -56,7 +73,7 @@ class LogOddsBricks {
     if (marks.visited[w] & bit) return false;
     marks.visited[w] |= bit;
     if (!hit && (marks.clamped_free[w] & bit)) return false;
-    cell = Cell{&bricks_[i]->log_odds[c], &marks.clamped_free[w], bit};
+    cell = Cell{&bricks_[i]->log_odds[c], &marks.clamped_free[w], &marks.pending[w], bit, static_cast<std::uint32_t>(i), c};
     return true;
   }
 
@@ -74,12 +91,14 @@ class LogOddsBricks {
     Brick() { std::fill(std::begin(log_odds), std::end(log_odds), std::numeric_limits<float>::quiet_NaN()); }
     float log_odds[kBrickVoxels];
   };
-  // Which voxels of a brick this visit touched, and which sit at the lower clamp: 136 bytes
-  // a brick, kept apart from the values so that a scan's marks stay in the fast caches and
-  // the values of clamped free space (most of what a clearing ray crosses) are never read.
+  // Which voxels of a brick this visit touched, which sit at the lower clamp, and which
+  // changed since the octree was last written: 200 bytes a brick, kept apart from the values
+  // so that a scan's marks stay in the fast caches and the values of clamped free space (most
+  // of what a clearing ray crosses) are never read.
   struct Marks {
     std::uint64_t visited[kBrickVoxels / 64] = {};
     std::uint64_t clamped_free[kBrickVoxels / 64] = {};
+    std::uint64_t pending[kBrickVoxels / 64] = {};
     std::uint32_t visit = 0;
   };
   struct Slot {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -84,7 +85,9 @@ void trace_ray(const octomap::OcTree& tree, const octomap::point3d& origin, cons
     }
   }
   // The crossing loop in scalars (an indexed t_max[dim] or key[dim] goes through memory every
-  // step); the same comparisons, additions and stops as above, axis by axis.
+  // step); the same comparisons, additions and stops as above, axis by axis. (A branchless
+  // axis choice, masks instead of the if/else, made the map update 40 % slower: the three
+  // conditional additions lengthen the chain from one crossing to the next.)
   double tx = t_max[0], ty = t_max[1], tz = t_max[2];
   const std::uint32_t ex = key_end[0], ey = key_end[1], ez = key_end[2];
   std::uint32_t kx = key[0], ky = key[1], kz = key[2];
@@ -114,11 +117,13 @@ Eigen::Vector3d key_center(std::int64_t x, std::int64_t y, std::int64_t z, doubl
          res;
 }
 
-// One voxel whose log-odds a scan changes.
+// One voxel whose log-odds changed since the octree was last written: its final value is
+// read from the bricks when the octree is written.
 struct VoxelChange {
   std::uint64_t order;  // morton(key)
   octomap::OcTreeKey key;
   float log_odds;
+  std::uint32_t brick, voxel;  // where the bricks hold it
 };
 
 // Writes sorted changes [first, last) under `node` at `depth` the way octomap's non-lazy
@@ -228,11 +233,21 @@ void walk_occupied(const octomap::OcTree& tree, const Eigen::Vector3d& q, double
 
 }  // namespace
 
+// The octree is written lazily: a scan updates the bricks and lists the voxels it changed,
+// and the octree receives their values when it is next read (a query, octree(), the end of
+// a flight). The result is the octree that writing each scan at once gives, because with
+// lazy_eval off and pruning after every update, octomap's tree is a function of the known
+// voxels and their values alone (every collapsible node collapsed, every inner node the
+// maximum of its children). The planner reads the octree only when it walks a new
+// neighbourhood (online_apf.cpp: about once a metre flown), so a voxel that a few scans in
+// a row clear is written once, not once a scan: on gazebo_online.yaml that halved the
+// map update's cost (docs/performance.md).
 struct OccupancyMap::Impl {
   OccupancyMapParams params;
   std::shared_ptr<octomap::OcTree> tree;  // shared with fcl::OcTree
-  detail::LogOddsBricks cells;     // every known voxel's log-odds, as in the tree
-  std::vector<VoxelChange> changes;  // this scan's
+  detail::LogOddsBricks cells;     // every known voxel's log-odds; the tree's once `changes` is written
+  std::vector<VoxelChange> changes;  // voxels changed since the tree was last written, each once
+  std::mutex write_mutex;            // concurrent queries of a map: one writes, the others wait
   float hit_log = 0.f, miss_log = 0.f, clamp_min_log = 0.f, clamp_max_log = 0.f, occupied_log = 0.f;
   // The last kRememberedChanges changes of the occupied set, a ring indexed by change number.
   static constexpr std::size_t kRememberedChanges = std::size_t{1} << 16;
@@ -271,25 +286,38 @@ struct OccupancyMap::Impl {
     if (v > clamp_max_log) v = clamp_max_log;
     c.set_clamped_free(v == clamp_min_log);
     if (v == now) return;  // at its clamp: octomap's early abort, nothing changes
-    record_change(*c.log_odds, k, v);
+    record_change(c, k, v);
   }
-  __attribute__((noinline)) void record_change(float& log_odds, const octomap::OcTreeKey& k, float v) {
+  __attribute__((noinline)) void record_change(const detail::LogOddsBricks::Cell& c, const octomap::OcTreeKey& k,
+                                               float v) {
+    float& log_odds = *c.log_odds;
     const bool was_occupied = !std::isnan(log_odds) && log_odds >= occupied_log;  // isNodeOccupied
     log_odds = v;
     const std::uint64_t order = morton(k);
-    changes.push_back(VoxelChange{order, k, v});
+    if (c.mark_pending()) changes.push_back(VoxelChange{order, k, v, c.brick, c.voxel});
     if ((v >= occupied_log) != was_occupied)
       occupancy_log[occupancy_changes++ % kRememberedChanges] =
           OccupancyChange{key_center(k[0], k[1], k[2], tree->getResolution()), order, !was_occupied};
   }
 
-  // Writes this scan's changes into the octree in one depth-first pass.
-  void write_changes_to_tree() {
+  // Writes the changes since the last write into the octree in one depth-first pass, with
+  // each voxel's value as the bricks hold it now. Every read of the tree calls this first.
+  void write_changes_to_tree() noexcept {
+    const std::lock_guard<std::mutex> lock(write_mutex);
     if (changes.empty()) return;
     std::sort(changes.begin(), changes.end(),
               [](const VoxelChange& a, const VoxelChange& b) { return a.order < b.order; });
+    for (VoxelChange& c : changes) {
+      c.log_odds = cells.voxel_value(c.brick, c.voxel);
+      cells.clear_pending(c.brick, c.voxel);
+    }
     if (!tree->getRoot()) tree->setNodeValue(changes.front().key, changes.front().log_odds, false);  // creates the root
     write_changes(*tree, tree->getRoot(), false, 0, changes.data(), changes.data() + changes.size());
+    changes.clear();
+  }
+  const octomap::OcTree& written_tree() noexcept {
+    write_changes_to_tree();
+    return *tree;
   }
 
   void add_ray(const Eigen::Vector3d& o, const Eigen::Vector3d& end) {
@@ -310,7 +338,7 @@ OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
 OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 
 const OccupancyMapParams& OccupancyMap::params() const noexcept { return impl_->params; }
-const octomap::OcTree& OccupancyMap::octree() const noexcept { return *impl_->tree; }
+const octomap::OcTree& OccupancyMap::octree() const noexcept { return impl_->written_tree(); }
 std::size_t OccupancyMap::scans_inserted() const noexcept { return impl_->scans; }
 std::size_t OccupancyMap::revision() const noexcept { return impl_->revision; }
 
@@ -332,6 +360,7 @@ void OccupancyMap::clear() noexcept {
   impl_->occupancy_changes += Impl::kRememberedChanges + 1;
   impl_->tree->clear();
   impl_->cells.clear();
+  impl_->changes.clear();
   impl_->scans = 0;
   ++impl_->revision;
 }
@@ -355,7 +384,6 @@ void OccupancyMap::integrate(const sensors::Scan& scan, bool clearing, bool clea
   const Eigen::Vector3d& o = scan.origin_world_m;
   if (!o.allFinite()) return;
   m.cells.begin_visit();
-  m.changes.clear();
   const std::size_t n = std::min({scan.is_return.size(), scan.range_m.size(), scan.point_world_m.size(),
                                   scan.direction_world.size()});
   // Hits first: a voxel hit in this scan is never cleared by it (as octomap does).
@@ -381,7 +409,6 @@ void OccupancyMap::integrate(const sensors::Scan& scan, bool clearing, bool clea
       if (t > 0.0) m.add_ray(o, o + t * d);
     }
   }
-  m.write_changes_to_tree();
 }
 
 std::size_t OccupancyMap::occupied_within(const Eigen::Vector3d& q, double radius_m,
@@ -390,7 +417,7 @@ std::size_t OccupancyMap::occupied_within(const Eigen::Vector3d& q, double radiu
   if (!q.allFinite() || !(radius_m >= 0.0) || !std::isfinite(radius_m)) return 0;
   double r = radius_m;
   const double r2 = radius_m * radius_m;
-  walk_occupied(*impl_->tree, q, r, [&](const Eigen::Vector3d& c) {
+  walk_occupied(impl_->written_tree(), q, r, [&](const Eigen::Vector3d& c) {
     if ((c - q).squaredNorm() <= r2) centers.push_back(c);
   });
   return centers.size();
@@ -402,7 +429,7 @@ NearestOccupied OccupancyMap::nearest_occupied(const Eigen::Vector3d& q, double 
   if (!q.allFinite() || !(search_radius_m > 0.0) || !std::isfinite(search_radius_m)) return best;
   const double h = 0.5 * impl_->params.resolution_m;
   double r = search_radius_m;
-  walk_occupied(*impl_->tree, q, r, [&](const Eigen::Vector3d& c) {
+  walk_occupied(impl_->written_tree(), q, r, [&](const Eigen::Vector3d& c) {
     const Eigen::Vector3d on_cube = q.cwiseMax((c.array() - h).matrix()).cwiseMin((c.array() + h).matrix());
     const double d = (on_cube - q).norm();
     if (d <= r && (!best.found || d < best.distance_m)) {
@@ -416,7 +443,7 @@ NearestOccupied OccupancyMap::nearest_occupied(const Eigen::Vector3d& q, double 
 Clearance OccupancyMap::fcl_clearance(const Eigen::Vector3d& q, double radius_m) const noexcept {
   Clearance out;
   out.distance_m = std::numeric_limits<double>::max();
-  const octomap::OcTree& tree = *impl_->tree;
+  const octomap::OcTree& tree = impl_->written_tree();
   // FCL walks from the root and does not guard against an empty tree.
   if (!q.allFinite() || !(radius_m >= 0.0) || !tree.getRoot() || !tree.isNodeOccupied(tree.getRoot())) return out;
   try {
@@ -450,22 +477,23 @@ Clearance OccupancyMap::fcl_clearance(const Eigen::Vector3d& q, double radius_m)
 
 VoxelState OccupancyMap::state(const Eigen::Vector3d& p) const noexcept {
   if (!p.allFinite()) return VoxelState::kUnknown;
-  const octomap::OcTreeNode* node = impl_->tree->search(p.x(), p.y(), p.z());
+  const octomap::OcTree& tree = impl_->written_tree();
+  const octomap::OcTreeNode* node = tree.search(p.x(), p.y(), p.z());
   if (!node) return VoxelState::kUnknown;
-  return impl_->tree->isNodeOccupied(node) ? VoxelState::kOccupied : VoxelState::kFree;
+  return tree.isNodeOccupied(node) ? VoxelState::kOccupied : VoxelState::kFree;
 }
 
 std::size_t OccupancyMap::occupied_voxels() const noexcept {
   std::size_t n = 0;
   double r = std::numeric_limits<double>::infinity();
-  walk_occupied(*impl_->tree, Eigen::Vector3d::Zero(), r, [&](const Eigen::Vector3d&) { ++n; });
+  walk_occupied(impl_->written_tree(), Eigen::Vector3d::Zero(), r, [&](const Eigen::Vector3d&) { ++n; });
   return n;
 }
 
 void OccupancyMap::occupied_voxel_centers(std::vector<Eigen::Vector3d>& centers) const noexcept {
   centers.clear();
   double r = std::numeric_limits<double>::infinity();
-  walk_occupied(*impl_->tree, Eigen::Vector3d::Zero(), r, [&](const Eigen::Vector3d& c) { centers.push_back(c); });
+  walk_occupied(impl_->written_tree(), Eigen::Vector3d::Zero(), r, [&](const Eigen::Vector3d& c) { centers.push_back(c); });
 }
 
 Eigen::Vector3d OccupancyMap::voxel_center(const Eigen::Vector3d& p) const noexcept {

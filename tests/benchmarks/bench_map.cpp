@@ -1,5 +1,6 @@
-// The online map: one update from a 720-beam scan (marking only, and with clearing), the
-// range query and nearest-voxel query the APF uses, and the FCL sphere-vs-octree distance.
+// The online map: one update from a 720-beam scan (marking only, and with clearing, with the
+// octree written after every scan or once a second), the range query and nearest-voxel query
+// the APF uses, and the FCL sphere-vs-octree distance.
 
 #include <benchmark/benchmark.h>
 
@@ -38,7 +39,9 @@ std::vector<Scan> flight_scans(int n) {
   return scans;
 }
 
-void update_bench(benchmark::State& state, int clear_every) {
+// The octree is written when it is next read (occupancy_map.cpp): each timed update here
+// reads it after every `read_every` scans, so that the write is paid as in flight.
+void update_bench(benchmark::State& state, int clear_every, int read_every) {
   OccupancyMapParams p;
   p.clear_every_n_scans = clear_every;
   OccupancyMap map(p);
@@ -47,14 +50,18 @@ void update_bench(benchmark::State& state, int clear_every) {
   std::size_t k = 0;
   for (auto _ : state) {
     map.insert_scan(scans[k++ % scans.size()]);
+    if (k % read_every == 0) benchmark::DoNotOptimize(&map.octree());
   }
   state.counters["voxels"] = static_cast<double>(map.occupied_voxels());
 }
 // Every scan marks its hits; 1 in 4 also clears to 6 m. The mean over a cycle of 4 is the
-// per-scan cost at 40 Hz.
-void BM_MapUpdateMarkOnly(benchmark::State& state) { update_bench(state, 0); }
-void BM_MapUpdateClearEveryScan(benchmark::State& state) { update_bench(state, 1); }
-void BM_MapUpdateDefault(benchmark::State& state) { update_bench(state, 4); }
+// per-scan cost at 40 Hz. The tree is read after every scan (an APF query that walks a new
+// neighbourhood every 25 ms), except in the last: once a second, about once a metre flown,
+// which is how often the online APF walks the map in flight.
+void BM_MapUpdateMarkOnly(benchmark::State& state) { update_bench(state, 0, 1); }
+void BM_MapUpdateClearEveryScan(benchmark::State& state) { update_bench(state, 1, 1); }
+void BM_MapUpdateDefault(benchmark::State& state) { update_bench(state, 4, 1); }
+void BM_MapUpdateDefaultReadEverySecond(benchmark::State& state) { update_bench(state, 4, 40); }
 
 const OccupancyMap& bench_map() {
   static const OccupancyMap map = [] {
@@ -95,6 +102,7 @@ void BM_MapFclSphereDistance(benchmark::State& state) {
 BENCHMARK(BM_MapUpdateMarkOnly)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MapUpdateClearEveryScan)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MapUpdateDefault)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MapUpdateDefaultReadEverySecond)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MapOccupiedWithin)->Arg(10)->Arg(25)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MapNearestOccupied)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MapFclSphereDistance)->Unit(benchmark::kMicrosecond);

@@ -148,7 +148,10 @@ void BM_ScalingMapUpdate(benchmark::State& state) {
   geoflight::sensors::LidarScanner lidar(city.world.triangle_meshes(1e-3), geoflight::sensors::LidarParams::paper_planar());
   geoflight::sensors::Scan scan;
   lidar.scan(kQuery, Eigen::Matrix3d::Identity(), scan);
-  for (auto _ : state) city.map.insert_scan(scan);  // the same voxels each time: the map's size holds
+  for (auto _ : state) {
+    city.map.insert_scan(scan);  // the same voxels each time: the map's size holds
+    benchmark::DoNotOptimize(&city.map.octree());  // and its write into the octree
+  }
   state.counters["map_voxels"] = static_cast<double>(city.map.occupied_voxels());
   state.counters["returns"] = static_cast<double>(scan.return_count);
 }

@@ -1,6 +1,7 @@
-// The map's octree against octomap's own updates: the map writes only the voxels a scan
-// changes, in one depth-first pass; octomap's updateNode() writes every voxel of a scan in
-// turn. Both must leave the same tree, node for node and bit for bit.
+// The map's octree against octomap's own updates: the map writes only the voxels its scans
+// changed, in one depth-first pass when the tree is next read (after 1 to 13 scans here);
+// octomap's updateNode() writes every voxel of every scan in turn. Both must leave the same
+// tree, node for node and bit for bit.
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -107,6 +108,8 @@ void expect_same_trees(const OccupancyMapParams& p, int scans) {
   reference.setClampingThresMax(p.clamp_max);
   reference.setOccupancyThres(p.occupancy_threshold);
   Scan scan;
+  const int gaps[] = {1, 2, 3, 5, 8, 13};  // scans between reads of the tree, in turn
+  int next_read = 0, reads = 0;
   for (int k = 0; k < scans; ++k) {
     // Hovering near one place, then a pass: many voxels reach their clamps (the writes the
     // map skips), blocks get pruned and expanded again, and new space keeps appearing.
@@ -116,7 +119,8 @@ void expect_same_trees(const OccupancyMapParams& p, int scans) {
     const bool clearing = p.clear_every_n_scans > 0 && k % p.clear_every_n_scans == 0;
     map.insert_scan(scan);
     reference_insert(reference, p, scan, clearing, clearing && p.clear_along_no_returns);
-    if (k % 10 == 9 || k == scans - 1) {
+    if (k == next_read || k == scans - 1) {
+      next_read = k + gaps[reads++ % 6];
       ASSERT_EQ(map.octree().size(), reference.size()) << "after scan " << k;
       ASSERT_TRUE(nodes(map.octree()) == nodes(reference)) << "after scan " << k;
     }
