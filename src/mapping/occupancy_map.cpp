@@ -86,8 +86,9 @@ void trace_ray(const octomap::OcTree& tree, const octomap::point3d& origin, cons
   }
   // The crossing loop in scalars (an indexed t_max[dim] or key[dim] goes through memory every
   // step); the same comparisons, additions and stops as above, axis by axis. (A branchless
-  // axis choice, masks instead of the if/else, made the map update 40 % slower: the three
-  // conditional additions lengthen the chain from one crossing to the next.)
+  // axis choice, masks instead of the if/else, was slower: 236 against 167 us for the fastest
+  // of six gazebo_online runs each, 2026-12-17, over 887e090's map: the three conditional
+  // additions lengthen the chain from one crossing to the next.)
   double tx = t_max[0], ty = t_max[1], tz = t_max[2];
   const std::uint32_t ex = key_end[0], ey = key_end[1], ez = key_end[2];
   std::uint32_t kx = key[0], ky = key[1], kz = key[2];
