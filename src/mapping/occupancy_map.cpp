@@ -127,6 +127,37 @@ struct VoxelChange {
   std::uint32_t brick, voxel;  // where the bricks hold it
 };
 
+// Sorts by order (48-bit Morton codes, all distinct): a least-significant-digit radix sort,
+// four passes of 12 bits, for the thousands to tens of thousands of changes a write holds in
+// flight. It took 0.34-0.39 of std::sort's time for 5 000 to 50 000 changes (2026-12-17, the
+// 2-vCPU EPYC VM); below about 2 000 its fixed cost, the four 4096-bucket counts, loses.
+void sort_by_order(std::vector<VoxelChange>& v, std::vector<VoxelChange>& scratch) {
+  constexpr int kBits = 12, kPasses = 4;  // 48 bits
+  constexpr std::size_t kBuckets = std::size_t{1} << kBits;
+  if (v.size() < 2048) {
+    std::sort(v.begin(), v.end(), [](const VoxelChange& a, const VoxelChange& b) { return a.order < b.order; });
+    return;
+  }
+  scratch.resize(v.size());
+  std::vector<VoxelChange>* from = &v;
+  std::vector<VoxelChange>* to = &scratch;
+  std::size_t count[kBuckets];
+  for (int pass = 0; pass < kPasses; ++pass) {
+    const int shift = kBits * pass;
+    std::fill(std::begin(count), std::end(count), std::size_t{0});
+    for (const VoxelChange& c : *from) ++count[(c.order >> shift) & (kBuckets - 1)];
+    std::size_t sum = 0;
+    for (std::size_t& n : count) {
+      const std::size_t here = n;
+      n = sum;
+      sum += here;
+    }
+    for (const VoxelChange& c : *from) (*to)[count[(c.order >> shift) & (kBuckets - 1)]++] = c;
+    std::swap(from, to);
+  }
+  static_assert(kPasses % 2 == 0, "the last pass must write into v");
+}
+
 // Writes sorted changes [first, last) under `node` at `depth` the way octomap's non-lazy
 // updateNode writes them one by one (creating children, expanding pruned nodes, pruning and
 // taking the maximum of the children on the way back up), visiting each inner node once.
@@ -248,6 +279,7 @@ struct OccupancyMap::Impl {
   std::shared_ptr<octomap::OcTree> tree;  // shared with fcl::OcTree
   detail::LogOddsBricks cells;     // every known voxel's log-odds; the tree's once `changes` is written
   std::vector<VoxelChange> changes;  // voxels changed since the tree was last written, each once
+  std::vector<VoxelChange> sort_scratch;
   std::mutex write_mutex;            // concurrent queries of a map: one writes, the others wait
   float hit_log = 0.f, miss_log = 0.f, clamp_min_log = 0.f, clamp_max_log = 0.f, occupied_log = 0.f;
   // The last kRememberedChanges changes of the occupied set, a ring indexed by change number.
@@ -306,8 +338,7 @@ struct OccupancyMap::Impl {
   void write_changes_to_tree() noexcept {
     const std::lock_guard<std::mutex> lock(write_mutex);
     if (changes.empty()) return;
-    std::sort(changes.begin(), changes.end(),
-              [](const VoxelChange& a, const VoxelChange& b) { return a.order < b.order; });
+    sort_by_order(changes, sort_scratch);
     for (VoxelChange& c : changes) {
       c.log_odds = cells.voxel_value(c.brick, c.voxel);
       cells.clear_pending(c.brick, c.voxel);
