@@ -19,14 +19,40 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace geoflight::mapping::detail {
+
+/// Bit i of v (16 bits) to bit 3i.
+constexpr std::uint64_t interleave3(std::uint64_t v) noexcept {
+  v = (v | (v << 16)) & 0x0000FF0000FFull;
+  v = (v | (v << 8)) & 0x00F00F00F00Full;
+  v = (v | (v << 4)) & 0x0C30C30C30C3ull;
+  v = (v | (v << 2)) & 0x249249249249ull;
+  return v;
+}
+
+/// A voxel's index in an 8x8x8 brick (x | y << 3 | z << 6) and its Morton place there, both ways.
+struct BrickMortonTables {
+  std::uint16_t morton_of_voxel[512] = {};
+  std::uint16_t voxel_of_morton[512] = {};
+  constexpr BrickMortonTables() {
+    for (unsigned c = 0; c < 512; ++c) {
+      const auto place =
+          static_cast<std::uint16_t>(interleave3(c & 7u) | (interleave3((c >> 3) & 7u) << 1) | (interleave3(c >> 6) << 2));
+      morton_of_voxel[c] = place;
+      voxel_of_morton[place] = static_cast<std::uint16_t>(c);
+    }
+  }
+};
+inline constexpr BrickMortonTables kBrickMorton{};
 
 class LogOddsBricks {
  public:
   static constexpr int kBrickBits = 3;  // 8 voxels a side
   static constexpr int kBrickVoxels = 1 << (3 * kBrickBits);
+  static_assert(kBrickVoxels == 512, "kBrickMorton's tables are for 8x8x8 bricks");
 
   /// Starts a visit (a scan): from now on each voxel's first_visit() is true once.
   void begin_visit() noexcept { ++visit_; }
@@ -35,23 +61,63 @@ class LogOddsBricks {
   struct Cell {
     float* log_odds;               ///< its value (NaN: unknown)
     std::uint64_t* clamped_word;   ///< its word of the brick's clamped-free bits
-    std::uint64_t* pending_word;   ///< its word of the brick's pending bits
-    std::uint64_t bit;             ///< its bit in those words
-    std::uint32_t brick, voxel;    ///< where it is, for voxel_value() and clear_pending()
+    std::uint64_t bit;             ///< its bit in that word
+    std::uint32_t brick, voxel;    ///< where it is, for mark_pending()
     /// Records whether its value now sits at the lower clamp (a miss cannot change it).
     void set_clamped_free(bool clamped) const noexcept { *clamped_word = clamped ? (*clamped_word | bit) : (*clamped_word & ~bit); }
-    /// Marks it changed since the octree was last written; true if it was not already.
-    bool mark_pending() const noexcept {
-      const bool was = (*pending_word & bit) != 0;
-      *pending_word |= bit;
-      return !was;
-    }
   };
 
-  /// A voxel's value and its pending mark by the indices of its Cell.
-  float voxel_value(std::uint32_t brick, std::uint32_t voxel) const noexcept { return bricks_[brick]->log_odds[voxel]; }
-  void clear_pending(std::uint32_t brick, std::uint32_t voxel) noexcept {
-    marks_[brick].pending[voxel >> 6] &= ~(std::uint64_t{1} << (voxel & 63u));
+  /// Marks the cell's voxel changed since the pending voxels were last taken.
+  void mark_pending(const Cell& c) {
+    Marks& m = marks_[c.brick];
+    if (!m.has_pending) {
+      m.has_pending = true;
+      pending_bricks_.push_back(c.brick);
+    }
+    m.pending[c.voxel >> 6] |= c.bit;
+  }
+  bool has_pending() const noexcept { return !pending_bricks_.empty(); }
+
+  /// Calls visit(x, y, z, morton, log_odds) for every pending voxel (octomap keys, their
+  /// Morton code as occupancy_map.cpp orders them, and the value now), in increasing Morton
+  /// code, and unmarks them. Without a sort of the voxels: a voxel's Morton code is its
+  /// brick's (the interleaved bits 15..3 of its key) followed by its place in the brick (the
+  /// interleaved bits 2..0), so the bricks are sorted and each brick's voxels are taken in
+  /// the order of a 512-entry table.
+  template <class Visit>
+  void take_pending(Visit&& visit) {
+    order_scratch_.clear();
+    for (std::uint32_t i : pending_bricks_) order_scratch_.push_back({brick_morton_[i], i});
+    std::sort(order_scratch_.begin(), order_scratch_.end());
+    for (const auto& [brick_morton, i] : order_scratch_) {
+      Marks& m = marks_[i];
+      // The pending voxels as bits of their Morton place in the brick.
+      std::uint64_t by_morton[kBrickVoxels / 64] = {};
+      for (int w = 0; w < kBrickVoxels / 64; ++w) {
+        for (std::uint64_t bits = m.pending[w]; bits; bits &= bits - 1) {
+          const unsigned c = static_cast<unsigned>(64 * w + __builtin_ctzll(bits));
+          const unsigned place = kBrickMorton.morton_of_voxel[c];
+          by_morton[place >> 6] |= std::uint64_t{1} << (place & 63u);
+        }
+        m.pending[w] = 0;
+      }
+      m.has_pending = false;
+      const std::uint64_t base = std::uint64_t{brick_morton} << (3 * kBrickBits);
+      const std::uint64_t k = brick_coords_[i];
+      const std::uint32_t bx = static_cast<std::uint32_t>(k & 0xFFFFu) << kBrickBits;
+      const std::uint32_t by = static_cast<std::uint32_t>((k >> 16) & 0xFFFFu) << kBrickBits;
+      const std::uint32_t bz = static_cast<std::uint32_t>((k >> 32) & 0xFFFFu) << kBrickBits;
+      constexpr std::uint32_t mask = (1u << kBrickBits) - 1u;
+      for (int w = 0; w < kBrickVoxels / 64; ++w) {
+        for (std::uint64_t bits = by_morton[w]; bits; bits &= bits - 1) {
+          const unsigned place = static_cast<unsigned>(64 * w + __builtin_ctzll(bits));
+          const unsigned c = kBrickMorton.voxel_of_morton[place];
+          visit(bx | (c & mask), by | ((c >> kBrickBits) & mask), bz | (c >> (2 * kBrickBits)), base | place,
+                bricks_[i]->log_odds[c]);
+        }
+      }
+    }
+    pending_bricks_.clear();
   }
 
   /// Marks voxel key (x, y, z) (octomap keys, 16 bits each) visited in this visit, creating
@@ -73,13 +139,16 @@ class LogOddsBricks {
     if (marks.visited[w] & bit) return false;
     marks.visited[w] |= bit;
     if (!hit && (marks.clamped_free[w] & bit)) return false;
-    cell = Cell{&bricks_[i]->log_odds[c], &marks.clamped_free[w], &marks.pending[w], bit, static_cast<std::uint32_t>(i), c};
+    cell = Cell{&bricks_[i]->log_odds[c], &marks.clamped_free[w], bit, static_cast<std::uint32_t>(i), c};
     return true;
   }
 
   void clear() noexcept {
     bricks_.clear();
     marks_.clear();
+    brick_coords_.clear();
+    brick_morton_.clear();
+    pending_bricks_.clear();
     slots_.clear();
     mask_ = 0;
     last_ = -1;
@@ -100,12 +169,14 @@ class LogOddsBricks {
     std::uint64_t clamped_free[kBrickVoxels / 64] = {};
     std::uint64_t pending[kBrickVoxels / 64] = {};
     std::uint32_t visit = 0;
+    bool has_pending = false;  ///< listed in pending_bricks_
   };
   struct Slot {
     std::uint64_t key = kEmpty;
     std::uint32_t index = 0;
   };
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+
 
   static std::uint64_t brick_key(std::uint32_t bx, std::uint32_t by, std::uint32_t bz) noexcept {
     return std::uint64_t{bx} | (std::uint64_t{by} << 16) | (std::uint64_t{bz} << 32);
@@ -130,6 +201,9 @@ class LogOddsBricks {
     slots_[i] = Slot{k, static_cast<std::uint32_t>(bricks_.size())};
     bricks_.push_back(std::make_unique<Brick>());
     marks_.emplace_back();
+    brick_coords_.push_back(k);
+    brick_morton_.push_back(interleave3(k & 0xFFFFu) | (interleave3((k >> 16) & 0xFFFFu) << 1) |
+                            (interleave3((k >> 32) & 0xFFFFu) << 2));
     return static_cast<std::int64_t>(bricks_.size() - 1);
   }
   void grow() {
@@ -146,6 +220,10 @@ class LogOddsBricks {
 
   std::vector<std::unique_ptr<Brick>> bricks_;  // stable addresses for the values handed out
   std::vector<Marks> marks_;                    // per brick, contiguous
+  std::vector<std::uint64_t> brick_coords_;     // per brick: its brick_key()
+  std::vector<std::uint64_t> brick_morton_;     // per brick: the Morton code of its brick coordinates
+  std::vector<std::uint32_t> pending_bricks_;   // bricks with a pending voxel, each once
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order_scratch_;
   std::vector<Slot> slots_;
   std::size_t mask_ = 0;
   std::int64_t last_ = -1;

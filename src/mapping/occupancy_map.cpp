@@ -118,45 +118,12 @@ Eigen::Vector3d key_center(std::int64_t x, std::int64_t y, std::int64_t z, doubl
          res;
 }
 
-// One voxel whose log-odds changed since the octree was last written: its final value is
-// read from the bricks when the octree is written.
+// One voxel whose log-odds changed since the octree was last written, with its value now.
 struct VoxelChange {
   std::uint64_t order;  // morton(key)
   octomap::OcTreeKey key;
   float log_odds;
-  std::uint32_t brick, voxel;  // where the bricks hold it
 };
-
-// Sorts by order (48-bit Morton codes, all distinct): a least-significant-digit radix sort,
-// four passes of 12 bits, for the thousands to tens of thousands of changes a write holds in
-// flight. It took 0.34-0.39 of std::sort's time for 5 000 to 50 000 changes (2026-12-17, the
-// 2-vCPU EPYC VM); below about 2 000 its fixed cost, the four 4096-bucket counts, loses.
-void sort_by_order(std::vector<VoxelChange>& v, std::vector<VoxelChange>& scratch) {
-  constexpr int kBits = 12, kPasses = 4;  // 48 bits
-  constexpr std::size_t kBuckets = std::size_t{1} << kBits;
-  if (v.size() < 2048) {
-    std::sort(v.begin(), v.end(), [](const VoxelChange& a, const VoxelChange& b) { return a.order < b.order; });
-    return;
-  }
-  scratch.resize(v.size());
-  std::vector<VoxelChange>* from = &v;
-  std::vector<VoxelChange>* to = &scratch;
-  std::size_t count[kBuckets];
-  for (int pass = 0; pass < kPasses; ++pass) {
-    const int shift = kBits * pass;
-    std::fill(std::begin(count), std::end(count), std::size_t{0});
-    for (const VoxelChange& c : *from) ++count[(c.order >> shift) & (kBuckets - 1)];
-    std::size_t sum = 0;
-    for (std::size_t& n : count) {
-      const std::size_t here = n;
-      n = sum;
-      sum += here;
-    }
-    for (const VoxelChange& c : *from) (*to)[count[(c.order >> shift) & (kBuckets - 1)]++] = c;
-    std::swap(from, to);
-  }
-  static_assert(kPasses % 2 == 0, "the last pass must write into v");
-}
 
 // Writes sorted changes [first, last) under `node` at `depth` the way octomap's non-lazy
 // updateNode writes them one by one (creating children, expanding pruned nodes, pruning and
@@ -278,8 +245,7 @@ struct OccupancyMap::Impl {
   OccupancyMapParams params;
   std::shared_ptr<octomap::OcTree> tree;  // shared with fcl::OcTree
   detail::LogOddsBricks cells;     // every known voxel's log-odds; the tree's once `changes` is written
-  std::vector<VoxelChange> changes;  // voxels changed since the tree was last written, each once
-  std::vector<VoxelChange> sort_scratch;
+  std::vector<VoxelChange> changes;  // the pending voxels in Morton order, while the tree is written
   std::mutex write_mutex;            // concurrent queries of a map: one writes, the others wait
   float hit_log = 0.f, miss_log = 0.f, clamp_min_log = 0.f, clamp_max_log = 0.f, occupied_log = 0.f;
   // The last kRememberedChanges changes of the occupied set, a ring indexed by change number.
@@ -326,23 +292,25 @@ struct OccupancyMap::Impl {
     float& log_odds = *c.log_odds;
     const bool was_occupied = !std::isnan(log_odds) && log_odds >= occupied_log;  // isNodeOccupied
     log_odds = v;
-    const std::uint64_t order = morton(k);
-    if (c.mark_pending()) changes.push_back(VoxelChange{order, k, v, c.brick, c.voxel});
+    cells.mark_pending(c);
     if ((v >= occupied_log) != was_occupied)
       occupancy_log[occupancy_changes++ % kRememberedChanges] =
-          OccupancyChange{key_center(k[0], k[1], k[2], tree->getResolution()), order, !was_occupied};
+          OccupancyChange{key_center(k[0], k[1], k[2], tree->getResolution()), morton(k), !was_occupied};
   }
 
-  // Writes the changes since the last write into the octree in one depth-first pass, with
-  // each voxel's value as the bricks hold it now. Every read of the tree calls this first.
+  // Writes the voxels changed since the last write into the octree in one depth-first pass,
+  // with each voxel's value as the bricks hold it now. Every read of the tree calls this first.
   void write_changes_to_tree() noexcept {
     const std::lock_guard<std::mutex> lock(write_mutex);
-    if (changes.empty()) return;
-    sort_by_order(changes, sort_scratch);
-    for (VoxelChange& c : changes) {
-      c.log_odds = cells.voxel_value(c.brick, c.voxel);
-      cells.clear_pending(c.brick, c.voxel);
-    }
+    if (!cells.has_pending()) return;
+    changes.clear();
+    cells.take_pending([this](std::uint32_t x, std::uint32_t y, std::uint32_t z, std::uint64_t order, float v) {
+      changes.push_back(VoxelChange{order,
+                                    octomap::OcTreeKey(static_cast<octomap::key_type>(x),
+                                                       static_cast<octomap::key_type>(y),
+                                                       static_cast<octomap::key_type>(z)),
+                                    v});
+    });
     if (!tree->getRoot()) tree->setNodeValue(changes.front().key, changes.front().log_odds, false);  // creates the root
     write_changes(*tree, tree->getRoot(), false, 0, changes.data(), changes.data() + changes.size());
     changes.clear();
@@ -392,7 +360,6 @@ void OccupancyMap::clear() noexcept {
   impl_->occupancy_changes += Impl::kRememberedChanges + 1;
   impl_->tree->clear();
   impl_->cells.clear();
-  impl_->changes.clear();
   impl_->scans = 0;
   ++impl_->revision;
 }
