@@ -66,6 +66,41 @@ Eigen::Vector3d point_force(const Eigen::Vector3d& q, const Eigen::Vector3d& fro
 
 }  // namespace
 
+// point_force() for the voxels of the columns (q - on_cube = (dx, dy, dz) at distance n > 0,
+// clearance n - radius), with the same operations in the same order, element-wise.
+void OnlineApfSource::point_forces(const Eigen::Map<Eigen::ArrayXd>& n, const Eigen::Map<Eigen::ArrayXd>& dx,
+                                  const Eigen::Map<Eigen::ArrayXd>& dy, const Eigen::Map<Eigen::ArrayXd>& dz,
+                                  Eigen::Map<Eigen::ArrayXd>& fx, Eigen::Map<Eigen::ArrayXd>& fy,
+                                  Eigen::Map<Eigen::ArrayXd>& fz, Eigen::Map<Eigen::ArrayXd>& fn) const noexcept {
+  const double eta0 = p_.repulsive.eta0_m, k_r = p_.repulsive.k_r, eta_min = p_.eta_min_m;
+  const double inv_eta0 = 1.0 / eta0;
+  // planning::repulsive_magnitude (eq. 20), then point_force's zero cases: n <= 1e-12.
+  // fn holds the clamped clearance e, then 1/e - 1/eta0, then the magnitude.
+  fn = (n - p_.vehicle_radius_m < eta_min).select(eta_min, n - p_.vehicle_radius_m);
+  fx = 1.0 / fn - inv_eta0;  // s
+  if (p_.repulsive.gamma == 3)
+    fy = k_r / (fn * fn) * (fx * fx);
+  else
+    fy = k_r / (fn * fn) * fx;
+  fn = (n - p_.vehicle_radius_m > eta0 || fx <= 0.0 || n <= 1e-12).select(0.0, fy);  // mag
+  fz = fn / n;  // mag / n
+  fx = fz * dx;
+  fy = fz * dy;
+  // The horizontal part faded for voxels below the vehicle (point_force), dz_below = -dz.
+  if (std::isfinite(p_.below_end_m)) {
+    const double start = p_.below_start_m, span = p_.below_end_m - p_.below_start_m;
+    for (Eigen::Index i = 0; i < n.size(); ++i) {
+      const double dz_below = -dz(i);
+      if (!(dz_below > start) || fn(i) == 0.0) continue;
+      const double h = fade((dz_below - start) / span);
+      fx(i) *= h;
+      fy(i) *= h;
+      fn(i) = fn(i) / n(i) * std::sqrt(h * h * (dx(i) * dx(i) + dy(i) * dy(i)) + dz(i) * dz(i));
+    }
+  }
+  fz = fz * dz;
+}
+
 OnlineApfSource::OnlineApfSource(const mapping::OccupancyMap& map, const OnlineApfParams& params)
     : map_(&map), p_(params) {
   p_.validate();
@@ -117,32 +152,62 @@ OnlineRepulsion OnlineApfSource::query(const Eigen::Vector3d& q) const noexcept 
     synced_changes_ = changes;
     ++walks_;
   }
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  double sum_norm = 0.0, max_norm = 0.0;
-  double best = std::numeric_limits<double>::infinity();
-  Eigen::Vector3d best_point = Eigen::Vector3d::Zero(), best_center = Eigen::Vector3d::Zero();
+  // The voxels in reach, in walk order, as columns (d2, q - on_cube) of the scratch: their
+  // forces are then worked out column-wise, two at a time in SIMD registers (the per-voxel
+  // law is four divisions and two square roots), and summed in the walk's order, so that
+  // the sum is the one point_force() gives voxel by voxel, bit for bit.
   const double reach2 = reach * reach;
-  for (const Eigen::Vector3d& c : centers_) {
+  const std::size_t cap = centers_.size();
+  if (scratch_.size() < kScratchColumns * cap) scratch_.resize(std::max(kScratchColumns * cap, 2 * scratch_.size()));
+  if (in_reach_.size() < cap) in_reach_.resize(std::max(cap, 2 * in_reach_.size()));
+  double* const col = scratch_.data();
+  const auto column = [&](int j) { return col + static_cast<std::size_t>(j) * cap; };
+  double *d2 = column(0), *dx = column(1), *dy = column(2), *dz = column(3);
+  std::size_t m = 0;
+  for (std::size_t k = 0; k < cap; ++k) {
+    const Eigen::Vector3d& c = centers_[k];
     if (c.z() > ground_z) continue;  // ground is never an obstacle
     // The voxel is the cube around its centre: distance and direction to its nearest point.
     const Eigen::Vector3d on_cube = q.cwiseMax((c.array() - half).matrix()).cwiseMin((c.array() + half).matrix());
-    const double dist2 = (q - on_cube).squaredNorm();
+    const Eigen::Vector3d d = q - on_cube;
+    const double dist2 = d.squaredNorm();
     if (dist2 > reach2) continue;  // beyond eta_0 (or only in the walk's margin)
-    ++r.voxels_in_range;
-    const double dist = std::sqrt(dist2);
-    if (dist < best) {
-      best = dist;
-      best_point = on_cube;
-      best_center = c;
+    in_reach_[m] = static_cast<std::uint32_t>(k);
+    d2[m] = dist2, dx[m] = d.x(), dy[m] = d.y(), dz[m] = d.z();
+    ++m;
+  }
+  r.voxels_in_range = m;
+  if (m == 0) return r;
+  using Column = Eigen::Map<Eigen::ArrayXd>;
+  const Eigen::Index n_m = static_cast<Eigen::Index>(m);
+  Column D2(d2, n_m), DX(dx, n_m), DY(dy, n_m), DZ(dz, n_m), N(column(4), n_m);
+  N = D2.sqrt();
+  // The nearest voxel: the first of the smallest distance, as a scan in walk order finds it.
+  std::size_t nearest = 0;
+  for (std::size_t k = 1; k < m; ++k)
+    if (N(static_cast<Eigen::Index>(k)) < N(static_cast<Eigen::Index>(nearest))) nearest = k;
+  const double best = N(static_cast<Eigen::Index>(nearest));
+  const Eigen::Vector3d best_center = centers_[in_reach_[nearest]];
+  const Eigen::Vector3d best_point =
+      q.cwiseMax((best_center.array() - half).matrix()).cwiseMin((best_center.array() + half).matrix());
+
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double sum_norm = 0.0, max_norm = 0.0;
+  if (p_.mode != OnlineRepulsionMode::kNearest) {
+    Column FX(column(5), n_m), FY(column(6), n_m), FZ(column(7), n_m), FN(column(8), n_m);
+    point_forces(N, DX, DY, DZ, FX, FY, FZ, FN);
+    for (std::size_t k = 0; k < m; ++k) {
+      const auto i = static_cast<Eigen::Index>(k);
+      Eigen::Vector3d f(FX(i), FY(i), FZ(i));
+      double fn = FN(i);
+      if (!(D2(i) > 0.0)) {  // q inside the cube: away from its centre
+        const Eigen::Vector3d& c = centers_[in_reach_[k]];
+        f = point_force(q, c, (q - c).norm(), -p_.vehicle_radius_m, 0.0, p_, fn);
+      }
+      sum += f;
+      sum_norm += fn;
+      max_norm = std::max(max_norm, fn);
     }
-    if (p_.mode == OnlineRepulsionMode::kNearest) continue;
-    double fn = 0.0;
-    const Eigen::Vector3d f = dist > 0.0
-                                  ? point_force(q, on_cube, dist, dist - p_.vehicle_radius_m, on_cube.z() - q.z(), p_, fn)
-                                  : point_force(q, c, (q - c).norm(), -p_.vehicle_radius_m, 0.0, p_, fn);
-    sum += f;
-    sum_norm += fn;
-    max_norm = std::max(max_norm, fn);
   }
   r.voxels_used = r.voxels_in_range;
   if (r.voxels_used == 0) return r;

@@ -155,6 +155,10 @@ class OnlineApfSource {
   const mapping::OccupancyMap* map_;
   OnlineApfParams p_;
   bool patch_walk(std::size_t changes, double walk_radius_m) const noexcept;
+  void point_forces(const Eigen::Map<Eigen::ArrayXd>& n, const Eigen::Map<Eigen::ArrayXd>& dx,
+                    const Eigen::Map<Eigen::ArrayXd>& dy, const Eigen::Map<Eigen::ArrayXd>& dz,
+                    Eigen::Map<Eigen::ArrayXd>& fx, Eigen::Map<Eigen::ArrayXd>& fy, Eigen::Map<Eigen::ArrayXd>& fz,
+                    Eigen::Map<Eigen::ArrayXd>& fn) const noexcept;
 
   // The last range walk in the map's voxel order, kept up to date with the map's changes
   // and reused by every query (not thread-safe: one source per thread).
@@ -164,6 +168,11 @@ class OnlineApfSource {
   mutable bool has_walk_ = false;
   mutable std::size_t synced_changes_ = 0;  // the map's occupancy_changes() centers_ includes
   mutable std::size_t walks_ = 0;
+  // The voxels in reach of a query, column by column (distance^2, q - on_cube, distance,
+  // force, |force|), and their indices in centers_; sized with centers_.
+  static constexpr std::size_t kScratchColumns = 9;
+  mutable std::vector<double> scratch_;
+  mutable std::vector<std::uint32_t> in_reach_;
   OnlineRepulsion last_{};
   Eigen::Vector3d last_q_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   bool has_filter_state_ = false;
