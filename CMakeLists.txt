@@ -103,7 +103,9 @@ install(TARGETS geoflight_core geoflight_world EXPORT geoflightTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS uav_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/geoflight)
-install(PROGRAMS scripts/plot_flight.py DESTINATION ${CMAKE_INSTALL_DATADIR}/geoflight)
+install(PROGRAMS scripts/plot_flight.py scripts/flight_viewer.py scripts/flight_animation.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/geoflight)
+install(FILES scripts/flight_viewer.html DESTINATION ${CMAKE_INSTALL_DATADIR}/geoflight)
 install(EXPORT geoflightTargets NAMESPACE geoflight:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/geoflight)
 configure_package_config_file(cmake/geoflightConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/geoflightConfig.cmake

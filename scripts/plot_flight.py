@@ -9,6 +9,7 @@ Frames: the log is NED (x north, y east, z down). Plots show altitude = -z, and 
 from the scenario file (--scenario, or the data/ file named like the summary's scenario);
 LOG_DIR/map_voxels.csv and LOG_DIR/lidar_hits.csv (columns x_m, y_m, z_m) are drawn on the top
 view when present. Needs numpy and matplotlib; PyYAML for the obstacles (skipped without it).
+Then writes the interactive viewer, LOG_DIR/plots/viewer.html (scripts/flight_viewer.py).
 """
 
 import argparse
@@ -549,7 +550,21 @@ def main(argv=None):
     fig_wrench(log, out, tag, summary)
     fig_path_3d(log, out, tag, obstacles, goals, start)
     fig_top_view(log, out, tag, obstacles, goals, start, args.log_dir)
+    write_viewer(args.log_dir)
     return 0
+
+
+def write_viewer(log_dir):
+    """The interactive viewer (flight_viewer.py) next to the PNGs, when the run has a scene.json."""
+    if not os.path.isfile(os.path.join(log_dir, "scene.json")):
+        print("plot_flight: no scene.json (a run by an older uav_sim): no viewer", file=sys.stderr)
+        return
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import flight_viewer
+    try:
+        print(flight_viewer.write_viewer(log_dir))
+    except SystemExit:  # flight_viewer said why (e.g. three.js missing); the PNGs stand
+        pass
 
 
 if __name__ == "__main__":

@@ -8,8 +8,12 @@ GEOFLIGHT_PACKAGES=(
   cmake g++ make ccache clang libclang-rt-14-dev
   libeigen3-dev libfcl-dev libccd-dev liboctomap-dev libyaml-cpp-dev libembree-dev
   libtinyobjloader-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
-  python3 python3-matplotlib python3-numpy python3-yaml
+  python3 python3-matplotlib python3-numpy python3-yaml python3-pil
+  libjs-three
 )
+# The flight viewer's browser test and the animation (scripts/flight_animation.py): headless
+# Chromium (software WebGL) and ffmpeg (H.264). demo.sh and test.sh install them.
+GEOFLIGHT_VIEWER_PACKAGES=(chromium ffmpeg)
 # The Python package (pip install .): headers, pybind11 and venv for the virtual environment.
 GEOFLIGHT_PYTHON_PACKAGES=(python3-dev python3-venv pybind11-dev)
 # The Cortex-M7 firmware test (tests/firmware/run_m7.cmake): the cross toolchain and QEMU.

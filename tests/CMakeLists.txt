@@ -125,3 +125,15 @@ if(python_exe)
     endforeach()
   endif()
 endif()
+
+# ---- The flight viewer in headless Chromium (tests/viewer, label viewer) -------------------
+# Debian's python3 (numpy, PIL from python3-matplotlib's dependencies), as uav_sim --plot runs
+# the scripts; skipped when no chromium is installed.
+find_program(GEOFLIGHT_VIEWER_PYTHON NAMES python3 HINTS /usr/bin)
+if(GEOFLIGHT_VIEWER_PYTHON)
+  add_test(NAME viewer_browser
+           COMMAND ${GEOFLIGHT_VIEWER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_viewer_browser.py
+                   $<TARGET_FILE:uav_sim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
+  set_tests_properties(viewer_browser PROPERTIES LABELS viewer TIMEOUT 900
+                       SKIP_REGULAR_EXPRESSION "geoflight-viewer-skip")
+endif()

@@ -8,6 +8,7 @@
 
 #include "fault_injection.hpp"
 #include "geoflight/mapping/occupancy_map.hpp"
+#include "geoflight/runner/runner.hpp"
 #include "geoflight/scenario/scenario.hpp"
 #include "geoflight/sensors/lidar.hpp"
 #include "geoflight/state/rigid_body_state.hpp"
@@ -22,8 +23,9 @@ class OnlineSensing {
   OnlineSensing(const scenario::Scenario& sc, const world::ObstacleWorld& world);
 
   /// The scans due by time t, from the true pose `truth`, into the map; the lidar's through
-  /// `faults`. One scan a second, thinned, is kept in `hits` for the plots.
-  void sense(double t_s, const state::RigidBodyState& truth, LidarFaultInjector& faults, std::vector<Eigen::Vector3d>& hits);
+  /// `faults`. One scan a second, thinned, is kept in out.lidar_hits (with its time) for the
+  /// plots, and every change of the map's occupied set in out.map_history for the viewer.
+  void sense(double t_s, const state::RigidBodyState& truth, LidarFaultInjector& faults, RunResult& out);
 
   const mapping::OccupancyMap& map() const noexcept { return *map_; }
   /// Mean wall time of casting one lidar scan, and of inserting one into the map, in µs.
@@ -31,7 +33,8 @@ class OnlineSensing {
   double map_update_us() const noexcept { return scans_ ? 1e6 * map_time_s_ / scans_ : 0.0; }
 
  private:
-  void scan_lidar(const state::RigidBodyState& truth, LidarFaultInjector& faults, std::vector<Eigen::Vector3d>& hits);
+  void scan_lidar(double t_s, const state::RigidBodyState& truth, LidarFaultInjector& faults, RunResult& out);
+  void record_map_changes(double t_s, std::vector<MapChange>& history);
 
   double lidar_period_s_, altimeter_period_s_;
   std::unique_ptr<sensors::LidarScanner> lidar_;
@@ -41,6 +44,7 @@ class OnlineSensing {
   double next_scan_s_ = 0.0, next_altimeter_s_ = 0.0;
   double lidar_time_s_ = 0.0, map_time_s_ = 0.0;
   long long scans_ = 0;
+  std::size_t map_changes_seen_ = 0;  ///< the map's change log up to here is in the history
 };
 
 }  // namespace geoflight::sim::detail

@@ -43,6 +43,30 @@ std::string points_csv(const std::vector<Eigen::Vector3d>& pts) {
   return text;
 }
 
+// t_s (the time of the scan, 10 digits as log.csv) before each point.
+std::string timed_points_csv(const std::vector<Eigen::Vector3d>& pts, const std::vector<double>& t_s) {
+  std::string text = "t_s,x_m,y_m,z_m\n";
+  char buf[160];
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Eigen::Vector3d& p = pts[i];
+    const int n = std::snprintf(buf, sizeof buf, "%.10g,%.4f,%.4f,%.4f\n", i < t_s.size() ? t_s[i] : 0.0, p.x(), p.y(),
+                                p.z());
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  return text;
+}
+
+std::string map_history_csv(const std::vector<MapChange>& changes) {
+  std::string text = "t_s,x_m,y_m,z_m,occupied\n";
+  char buf[160];
+  for (const MapChange& c : changes) {
+    const int n = std::snprintf(buf, sizeof buf, "%.10g,%.4f,%.4f,%.4f,%d\n", c.t_s, c.center_m.x(), c.center_m.y(),
+                                c.center_m.z(), c.occupied ? 1 : 0);
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  return text;
+}
+
 }  // namespace
 
 std::string progress_bar(double f, double elapsed_s) {
@@ -61,8 +85,10 @@ void write_outputs(const RunResult& r, const std::string& out_dir) {
   if (ec) throw std::runtime_error("cannot create " + dir.string() + " (" + ec.message() + ")");
   write_file(dir / "log.csv", r.log.text());
   write_file(dir / "summary.json", r.summary.to_json());
+  if (!r.scene.empty()) write_file(dir / "scene.json", r.scene);
   if (!r.map_voxels.empty()) write_file(dir / "map_voxels.csv", points_csv(r.map_voxels));
-  if (!r.lidar_hits.empty()) write_file(dir / "lidar_hits.csv", points_csv(r.lidar_hits));
+  if (!r.lidar_hits.empty()) write_file(dir / "lidar_hits.csv", timed_points_csv(r.lidar_hits, r.lidar_hit_times_s));
+  if (!r.map_history.empty()) write_file(dir / "map_history.csv", map_history_csv(r.map_history));
 }
 
 void write_scenario(const scenario::Scenario& sc, const std::string& path) {

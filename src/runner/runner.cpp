@@ -176,7 +176,7 @@ ExitStatus ClosedLoop<S>::step(long long k) {
   const Eigen::Vector3d a_prev = ref_.a;
   ref_ = mission_.reference(t, planner_phase_, x.p);
   stats_.add_reference(k, ref_, a_prev);
-  if (OnlineSensing* sensing = mission_.sensing()) sensing->sense(t, truth, faults_.lidar, result_.lidar_hits);
+  if (OnlineSensing* sensing = mission_.sensing()) sensing->sense(t, truth, faults_.lidar, result_);
 
   // 2. Controller and allocation at their rates.
   if (inner_phase_.first()) control_cycle(x);
@@ -282,6 +282,7 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options) {
   Summary& s = result.summary;
   s.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
   s.real_time_factor = s.wall_time_s > 0.0 ? s.sim_time_s / s.wall_time_s : 0.0;
+  result.scene = scene_json(sc);  // after the clock: not part of the flight's wall time
   if (options.progress) options.progress(1.0);
   return result;
 }

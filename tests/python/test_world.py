@@ -328,7 +328,7 @@ def test_ctrl_c_interrupts_a_long_flight(tmp_path):
 def test_writing_leaves_whole_files_or_an_error(tmp_path):
     flight = geoflight.fly("free_flight.yaml", duration_s=1.0)
     flight.write(str(tmp_path))
-    assert sorted(os.listdir(tmp_path)) == ["log.csv", "summary.json"]  # no temporaries left
+    assert sorted(os.listdir(tmp_path)) == ["log.csv", "scene.json", "summary.json"]  # no temporaries left
     assert (tmp_path / "log.csv").read_text() == flight.log_csv
     with pytest.raises(RuntimeError, match="cannot"):
         flight.write(str(tmp_path / "log.csv" / "x"))  # a file where the directory should be

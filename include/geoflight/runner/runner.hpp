@@ -69,11 +69,24 @@ struct RunOptions {
   std::function<void(double fraction)> progress;
 };
 
+/// A voxel of the online map that became occupied, or stopped being occupied, at t_s (the
+/// time of the scan that changed it): replaying these in order gives the map at any time.
+struct MapChange {
+  double t_s = 0.0;
+  Eigen::Vector3d center_m = Eigen::Vector3d::Zero();
+  bool occupied = false;
+};
+
 struct RunResult {
   Summary summary;
   io::CsvLog log{{}};
   std::vector<Eigen::Vector3d> map_voxels;  ///< online missions: occupied voxel centres at the end
   std::vector<Eigen::Vector3d> lidar_hits;  ///< online missions: a sample of the returns, world frame
+  std::vector<double> lidar_hit_times_s;    ///< the time of each of lidar_hits' scans
+  std::vector<MapChange> map_history;       ///< online missions: every change of the occupied set
+  /// scene.json: the world as flown, for viewers (obstacles as world-frame triangles, goals,
+  /// start, the vehicle's rotors); scene_json() of the scenario.
+  std::string scene;
 };
 
 RunResult run(const scenario::Scenario& sc, const RunOptions& options = {});
@@ -82,8 +95,14 @@ RunResult run(const scenario::Scenario& sc, const RunOptions& options = {});
 /// 12.3 s" from the fraction done and the wall time so far, with a newline once done.
 std::string progress_bar(double fraction, double elapsed_s);
 
-/// Writes what uav_sim writes into `out_dir` (created when missing): log.csv, summary.json
-/// and, for online missions, map_voxels.csv and lidar_hits.csv (x_m,y_m,z_m, 0.1 mm). Each file
+/// The scene of a flight as JSON (docs/log_format.md, scene.json): what a viewer draws besides
+/// the log. Every obstacle as world NED triangles (cylinders tessellated to 5 mm), with its
+/// kind and name; goals, start, collision radius, map resolution and the rotors' arm tips.
+std::string scene_json(const scenario::Scenario& sc);
+
+/// Writes what uav_sim writes into `out_dir` (created when missing): log.csv, summary.json,
+/// scene.json and, for online missions, map_voxels.csv (x_m,y_m,z_m, 0.1 mm), lidar_hits.csv
+/// (t_s,x_m,y_m,z_m) and map_history.csv (t_s,x_m,y_m,z_m,occupied). Each file
 /// is written under a temporary name and renamed, so that an interrupted write never leaves a
 /// partial file behind. Throws std::runtime_error naming the file it could not write.
 void write_outputs(const RunResult& result, const std::string& out_dir);
