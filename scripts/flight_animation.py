@@ -17,6 +17,7 @@ import base64
 import io
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -60,12 +61,9 @@ def dump_dom(chromium, url, width, height, timeout_s=600):
 
 
 def frames_of(dom):
-    start = dom.find('<pre id="frames">')
-    if start < 0:
-        return []
-    end = dom.find("</pre>", start)
-    body = dom[start + len('<pre id="frames">'):end]
-    return [base64.b64decode(line.split(",", 1)[1]) for line in body.split("\n") if line.startswith("data:image/jpeg")]
+    m = re.search(r'<pre id="frames">(data:[^<]*)</pre>', dom)
+    lines = m.group(1).split("\n") if m else []
+    return [base64.b64decode(line.split(",", 1)[1]) for line in lines if line.startswith("data:image/jpeg")]
 
 
 def duration_of(log_dir):
