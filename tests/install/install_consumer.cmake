@@ -105,7 +105,8 @@ file(GLOB_RECURSE config "${prefix}/*/geoflightConfig.cmake")
 file(GLOB_RECURSE archive "${prefix}/*/libgeoflight_world.a" "${prefix}/*/libgeoflight_world.so")
 foreach(f "${prefix}/include/geoflight/control/geometric_controller.hpp" "${prefix}/bin/uav_sim"
           "${prefix}/share/geoflight/free_flight.yaml" "${prefix}/share/geoflight/meshes"
-          "${prefix}/share/geoflight/plot_flight.py")
+          "${prefix}/share/geoflight/plot_flight.py" "${prefix}/share/geoflight/flight_viewer.py"
+          "${prefix}/share/geoflight/flight_viewer.html" "${prefix}/share/geoflight/flight_animation.py")
   if(NOT EXISTS "${f}")
     message(FATAL_ERROR "the install lacks ${f}")
   endif()
@@ -192,6 +193,10 @@ if(python3 AND NOT no_plot_deps)
       COMMAND "${python3}" "${prefix}/share/geoflight/plot_flight.py" "${WORK_DIR}/uav_sim_out")
   if(NOT EXISTS "${WORK_DIR}/uav_sim_out/plots/top_view.png")
     message(FATAL_ERROR "installed plot_flight.py wrote no plots/top_view.png")
+  endif()
+  # The viewer from the installed template, when three.js (libjs-three) is there to inline.
+  if(EXISTS /usr/share/javascript/three/build/three.min.js AND NOT EXISTS "${WORK_DIR}/uav_sim_out/plots/viewer.html")
+    message(FATAL_ERROR "installed plot_flight.py wrote no plots/viewer.html")
   endif()
 else()
   message(STATUS "skipped: the plot script (no /usr/bin/python3 with matplotlib, numpy and yaml)")
