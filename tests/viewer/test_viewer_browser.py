@@ -8,7 +8,8 @@
    blank; the vehicle is drawn where the log puts it (the log's position at t, projected with
    the camera the page reports, in the vehicle's colour); the obstacles of scene.json are drawn
    at their projected centres; and the map is larger at the later time (voxel instances drawn,
-   and map-coloured pixels), as are the lidar returns shown.
+   and map-coloured pixels; as points, the software-WebGL default, and as cubes), as are the
+   lidar returns shown.
 2. Every shipped scenario (data/*.yaml, 3 s each) writes a viewer; free_flight (no obstacle),
    dynamic_apf and city (meshes, map) render in the browser.
 Skipped (printing geoflight-viewer-skip) only when no Chromium is installed.
@@ -126,8 +127,12 @@ def online_flight(chromium):
         check(drawn == len(scene["obstacles"]), f"t={t}: obstacles drawn at their places: {drawn} of {len(scene['obstacles'])}")
         results[t] = (state, map_pixels(img))
     (s0, m0), (s1, m1) = results[2.0], results[7.5]
-    check(s1["voxels"] > s0["voxels"] > 0, f"map voxels drawn grow: {s0['voxels']} -> {s1['voxels']}")
+    check(s1["voxels"] > s0["voxels"] > 0, f"map voxels drawn grow: {s0['voxels']} -> {s1['voxels']} ({s1['voxel_style']})")
     check(m1 > m0, f"map-coloured pixels grow: {m0} -> {m1}")
+    # The cubes a GPU draws (headless Chromium's software WebGL draws points by default).
+    cubes, img = render(chromium, viewer, "t=7.5&voxels=cubes", os.path.join(WORK, "gazebo_online_cubes.png"))
+    check(cubes["voxel_style"] == "cubes" and cubes["voxels"] == s1["voxels"] and map_pixels(img) > 0.5 * m1,
+          f"as cubes: {cubes['voxels']} voxels, {map_pixels(img)} map-coloured pixels")
     check(s1["lidar"] > s0["lidar"] > 0, f"lidar returns shown grow: {s0['lidar']} -> {s1['lidar']}")
 
 
