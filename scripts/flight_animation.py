@@ -121,7 +121,7 @@ def main(argv=None):
     frames = []
     for first in range(0, n, args.batch):
         count = min(args.batch, n - first)
-        dom = dump_dom(chromium, f"{url}#size={width}x{height}&camera=follow&scale=1&record={args.fps}:{args.speedup:g}:{first}:{count}",
+        dom = dump_dom(chromium, f"{url}#size={width}x{height}&camera=follow&scale=3&record={args.fps}:{args.speedup:g}:{first}:{count}",
                        width, height)
         got = frames_of(dom)
         if len(got) != count:
