@@ -17,6 +17,11 @@
 // its downward and horizontal velocity, so it rests until its thrust lifts it off. Rotation is
 // left free: a ground that also locked the attitude would let a controller that asks for a
 // tilt on the ground saturate its rotors there for ever.
+//
+// Aerodynamics (set_aerodynamics, aerodynamics.hpp; off by default): rotor and body drag from
+// the air-relative velocity in a wind field, and ground effect on the thrust, re-evaluated at
+// every stage like the other forces. The wind's turbulence is drawn once per step, before the
+// stages, and held over them. Off, the step's arithmetic is exactly what it was without them.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -26,6 +31,7 @@
 #include "geoflight/math/so3.hpp"
 #include "geoflight/model/inertia.hpp"
 #include "geoflight/model/quadrotor.hpp"
+#include "geoflight/sim/aerodynamics.hpp"
 #include "geoflight/state/rigid_body_state.hpp"
 #include "geoflight/state/wrench.hpp"
 
@@ -116,6 +122,37 @@ class QuadrotorSimT {
     }
   }
 
+  /// Turns the aerodynamics on (or, with both disabled, off); an error, leaving them as they
+  /// were, when a check fails. The turbulence restarts from its seed.
+  ParamError set_aerodynamics(const AeroParams& aero, const WindParams& wind) noexcept {
+    if (const ParamError e = aero.check()) return e;
+    if (const ParamError e = wind.check()) return e;
+    aero_on_ = aero.enabled() || wind.enabled();
+    aero_ = aero_on_ ? AerodynamicsT<S>(plant_, aero, wind, params_.dt_s) : AerodynamicsT<S>();
+    return {};
+  }
+  bool aerodynamics_enabled() const noexcept { return aero_on_; }
+
+  /// The aerodynamics at the current state, for the log: the wind (world, m/s), the whole
+  /// aerodynamic force (world, N: the drags and the ground effect's extra thrust) and torque
+  /// (body, N m). Zero when they are off.
+  struct AeroReadout {
+    Vector3 wind_mps = Vector3::Zero();
+    Vector3 force_N = Vector3::Zero();
+    Vector3 torque_Nm = Vector3::Zero();
+  };
+  AeroReadout aerodynamics() const noexcept {
+    AeroReadout r;
+    if (!aero_on_) return r;
+    const AeroTermsT<S> a = aero_.terms(static_cast<S>(t_), x_.p, x_.v, x_.R, x_.omega, x_.rotor_speed_radps);
+    const Vector4 w = wrench_applied_ ? wrench_ : Vector4(A_eff_ * x_.rotor_speed_radps.cwiseAbs2());
+    const S extra = a.thrust_ratio - S(1);
+    r.wind_mps = a.wind_mps;
+    r.force_N = a.drag_force_N - extra * w(3) * x_.R.col(2);
+    r.torque_Nm = a.drag_torque_Nm + Vector3(extra * w(0), extra * w(1), S(0));
+    return r;
+  }
+
   void reset(const State& x, double t_s = 0.0) noexcept {
     x_ = x;
     t_ = t_s;
@@ -185,6 +222,7 @@ class QuadrotorSimT {
  private:
   template <class Disturbance>
   void integrate(const Disturbance& disturbance) noexcept {
+    if (aero_on_) aero_.advance();
     const S h = h_;
     const double h_t = params_.dt_s;  // time advances in double (see the class comment)
     const Derivative k1 = derivative(static_cast<S>(t_), x_, disturbance);
@@ -223,18 +261,27 @@ class QuadrotorSimT {
   Derivative derivative(S t, const State& x, const Disturbance& disturbance) const noexcept {
     const ExternalWrench ext = disturbance(t, x);
     // [tau; u_T], eq. (4), with each rotor's thrust and drag scaled by its effectiveness.
-    const Vector4 w = wrench_applied_ ? wrench_ : Vector4(A_eff_ * x.rotor_speed_radps.cwiseAbs2());
+    Vector4 w = wrench_applied_ ? wrench_ : Vector4(A_eff_ * x.rotor_speed_radps.cwiseAbs2());
+    Vector3 f(ext.f_e_N.x(), ext.f_e_N.y(), ext.f_e_N.z() + mass_kg_ * gravity_mps2_);
+    Vector3 tau_ext = ext.tau_e_Nm;
+    if (aero_on_) {
+      const AeroTermsT<S> a = aero_.terms(t, x.p, x.v, x.R, x.omega, x.rotor_speed_radps);
+      w(0) *= a.thrust_ratio;  // ground effect: the thrust and its moments, not the drag torque
+      w(1) *= a.thrust_ratio;
+      w(3) *= a.thrust_ratio;
+      f += a.drag_force_N;
+      tau_ext += a.drag_torque_Nm;
+    }
     const S u_T = w(3);
     Derivative d;
     d.p = x.v;
-    const Vector3 f(ext.f_e_N.x(), ext.f_e_N.y(), ext.f_e_N.z() + mass_kg_ * gravity_mps2_);
     d.v = (f - u_T * x.R.col(2)) * inv_m_;
     // R S(omega), column by column: S(omega) e_i = omega x e_i.
     const Vector3& om = x.omega;
     d.R.col(0) = om.z() * x.R.col(1) - om.y() * x.R.col(2);
     d.R.col(1) = om.x() * x.R.col(2) - om.z() * x.R.col(0);
     d.R.col(2) = om.y() * x.R.col(0) - om.x() * x.R.col(1);
-    d.omega = J_.inverse_times(w.template head<3>() + ext.tau_e_Nm - om.cross(J_.times(om)));  // Euler's equation
+    d.omega = J_.inverse_times(w.template head<3>() + tau_ext - om.cross(J_.times(om)));  // Euler's equation
     const RotorVector e = cmd_ - x.rotor_speed_radps;
     d.rotor = (e.array() > S(0)).select(rate_up_, rate_down_).cwiseProduct(e);
     return d;
@@ -267,6 +314,8 @@ class QuadrotorSimT {
   RotorVector rate_up_, rate_down_, speed_min_, speed_max_;
   RotorVector cmd_ = RotorVector::Zero();
   RotorVector effectiveness_ = RotorVector::Ones();
+  AerodynamicsT<S> aero_;
+  bool aero_on_ = false;
   State x_;
   double t_ = 0.0;
   bool in_contact_ = false;
