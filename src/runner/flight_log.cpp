@@ -5,7 +5,7 @@
 namespace geoflight::sim::detail {
 namespace {
 
-enum class Group { kFlight, kEstimator, kApf };
+enum class Group { kFlight, kEstimator, kApf, kAero };
 
 struct Column {
   const char* name;
@@ -71,15 +71,26 @@ const Column kColumns[] = {
     {"F_tot_y",           Group::kApf, [](const LogSample& s) { return s.force->total.y(); }},
     {"F_tot_z",           Group::kApf, [](const LogSample& s) { return s.force->total.z(); }},
     {"clearance_m",       Group::kApf, [](const LogSample& s) { return s.clearance_m; }},
+    {"wind_x_mps",        Group::kAero, [](const LogSample& s) { return s.aero->wind_mps.x(); }},
+    {"wind_y_mps",        Group::kAero, [](const LogSample& s) { return s.aero->wind_mps.y(); }},
+    {"wind_z_mps",        Group::kAero, [](const LogSample& s) { return s.aero->wind_mps.z(); }},
+    {"f_aero_x_N",        Group::kAero, [](const LogSample& s) { return s.aero->force_N.x(); }},
+    {"f_aero_y_N",        Group::kAero, [](const LogSample& s) { return s.aero->force_N.y(); }},
+    {"f_aero_z_N",        Group::kAero, [](const LogSample& s) { return s.aero->force_N.z(); }},
+    {"tau_aero_x_Nm",     Group::kAero, [](const LogSample& s) { return s.aero->torque_Nm.x(); }},
+    {"tau_aero_y_Nm",     Group::kAero, [](const LogSample& s) { return s.aero->torque_Nm.y(); }},
+    {"tau_aero_z_Nm",     Group::kAero, [](const LogSample& s) { return s.aero->torque_Nm.z(); }},
 };
 // clang-format on
 
 }  // namespace
 
-FlightLog::FlightLog(io::CsvLog& csv, bool estimator, bool apf, std::size_t rows) : csv_(csv) {
+FlightLog::FlightLog(io::CsvLog& csv, bool estimator, bool apf, bool aero, std::size_t rows) : csv_(csv) {
   std::vector<std::string> names;
   for (const Column& c : kColumns) {
-    if ((c.group == Group::kEstimator && !estimator) || (c.group == Group::kApf && !apf)) continue;
+    if ((c.group == Group::kEstimator && !estimator) || (c.group == Group::kApf && !apf) ||
+        (c.group == Group::kAero && !aero))
+      continue;
     names.push_back(c.name);
     values_.push_back(c.value);
   }

@@ -1,7 +1,8 @@
 #pragma once
 // log.csv: one table of column name and value (flight_log.cpp), so that the header and the
 // row are written from the same list and cannot drift apart. The estimator's columns appear
-// with the estimator, the APF's on APF missions. docs/log_format.md describes every column.
+// with the estimator, the APF's on APF missions, the wind's and the aerodynamic force's with
+// a wind field or aerodynamics (so that a scenario without them logs what it always did). docs/log_format.md describes every column.
 
 #include <cstddef>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "onboard_estimation.hpp"
 #include "geoflight/io/csv_log.hpp"
 #include "geoflight/planning/apf.hpp"
+#include "geoflight/sim/quadrotor_sim.hpp"
 #include "geoflight/state/rigid_body_state.hpp"
 #include "geoflight/state/flat_reference.hpp"
 
@@ -27,12 +29,13 @@ struct LogSample {
   const EstimatorReadout* estimator = nullptr;  ///< with the estimator's columns
   const planning::ApfForce* force = nullptr;            ///< with the APF's columns
   double clearance_m = 0.0;                 ///< -1 without obstacles
+  const QuadrotorSim::AeroReadout* aero = nullptr;  ///< with wind or aerodynamics
 };
 
 class FlightLog {
  public:
   /// Writes the header into `csv` and reserves room for `rows` rows.
-  FlightLog(io::CsvLog& csv, bool estimator, bool apf, std::size_t rows);
+  FlightLog(io::CsvLog& csv, bool estimator, bool apf, bool aero, std::size_t rows);
 
   /// Appends one row.
   void write(const LogSample& s) {

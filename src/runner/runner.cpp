@@ -14,6 +14,7 @@
 #include "geoflight/runner/runner.hpp"
 
 #include <chrono>
+#include <stdexcept>
 #include <optional>
 #include <type_traits>
 
@@ -127,6 +128,7 @@ ClosedLoop<S>::ClosedLoop(const scenario::Scenario& sc, const RunOptions& option
       outer_every_(steps_per(sc.controller.outer_rate_hz, dt_)),
       estimation_(sc.estimator.enabled ? std::make_optional<OnboardEstimation<S>>(sc, dt_ * inner_every_) : std::nullopt),
       log_(result.log, sc.estimator.enabled, sc.mission.kind != scenario::MissionKind::kWaypoints,
+           sc.wind.enabled() || sc.aerodynamics.enabled(),
            static_cast<std::size_t>(n_steps_ / steps_per(sc.log_rate_hz, dt_) + 2)),
       stats_(n_steps_, dt_, mission_.dynamic() && !envelope_ ? mission_.planner_every() * dt_ : dt_),
       monitor_(sc, world_),
@@ -138,6 +140,8 @@ ClosedLoop<S>::ClosedLoop(const scenario::Scenario& sc, const RunOptions& option
       progress_phase_(std::max<long long>(1, n_steps_ / 100)),
       cmd_(alloc_.allocate(state::WrenchT<S>{S(0), Eigen::Matrix<S, 3, 1>::Zero()})) {
   plant_.reset(sc.start);
+  // Checked by the scenario reader; a refusal here would be a loader bug, not bad input.
+  if (const ParamError e = plant_.set_aerodynamics(sc.aerodynamics, sc.wind)) throw std::invalid_argument(describe(e));
 }
 
 template <class S>
@@ -260,6 +264,11 @@ void ClosedLoop<S>::log_row(double t_next) {
     s.force = &mission_.force_at(x.p, monitor_.current_goal());
     const double clearance_m = monitor_.clearance_m(x.p);
     s.clearance_m = std::isfinite(clearance_m) ? clearance_m : -1.0;
+  }
+  QuadrotorSim::AeroReadout aero;
+  if (plant_.aerodynamics_enabled()) {
+    aero = plant_.aerodynamics();
+    s.aero = &aero;
   }
   log_.write(s);
 }

@@ -73,6 +73,8 @@ Scenario read(const YAML::Node& root, const std::string& file, const detail::Ove
   detail::read_obstacles(top, sc);
   detail::read_sensing(top, sc);
   detail::read_disturbances(top, sc);
+  detail::read_wind(top, sc);
+  detail::read_aerodynamics(top, sc);
   read_the_rest(top, sc);
   top.finish();
   return sc;

@@ -51,6 +51,9 @@ mapping::OnlineApfParams read_online_apf(const Section& s, mapping::OnlineApfPar
 void read_obstacles(const Section& top, Scenario& sc);
 void read_disturbances(const Section& top, Scenario& sc);
 void read_sensing(const Section& top, Scenario& sc);
+// wind: and aerodynamics: (read_wind.cpp)
+void read_wind(const Section& top, Scenario& sc);
+void read_aerodynamics(const Section& top, Scenario& sc);
 
 // generate: (read_generate.cpp): the generator's parameters for the file's mission kind, and
 // what it drew as scenario-file nodes, every number in the shortest text that reads back exact.

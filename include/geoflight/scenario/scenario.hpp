@@ -158,6 +158,9 @@ struct Scenario {
   state::RigidBodyState start;
   Mission mission;
   sim::Disturbances disturbances;
+  /// The wind field and the plant's aerodynamics (wind:, aerodynamics:; both off by default).
+  sim::WindParams wind;
+  sim::AeroParams aerodynamics;
   std::vector<world::Obstacle> obstacles;
   double vehicle_radius_m = 0.25;  ///< collision sphere
   EstimatorSettings estimator;
