@@ -20,7 +20,6 @@ sim::DrydenParams read_turbulence(const Section& t, const sim::WindParams& w, st
     t.fail("airspeed_mps", "the speed the frozen turbulence passes the vehicle at, m/s (required without a horizontal mean wind)");
   d.airspeed_mps = t.number_or("airspeed_mps", mean_horizontal, 0.1, 100);
   d.seed = static_cast<std::uint64_t>(t.number_or("seed", static_cast<double>(scenario_seed), 0, 9.007199254740992e15));
-  d.rate_hz = t.number_or("rate_hz", 0.0, 0, 1e6);
   return d;
 }
 
@@ -44,6 +43,7 @@ void read_wind(const Section& top, Scenario& sc) {
     p.amplitude_mps = g.vec3("amplitude_mps", -100, 100);
     g.finish();
   }
+  w.update_rate_hz = s->number_or("update_rate_hz", w.update_rate_hz, 0, 1e6);
   if (const std::optional<Section> t = s->optional_child("turbulence")) {
     w.dryden = read_turbulence(*t, w, sc.seed);
     t->finish();

@@ -56,8 +56,8 @@ struct AeroParams {
 /// h held at h_min_m below it.
 template <class S>
 S ground_effect_ratio(S h_m, S radius_m, S h_min_m) noexcept {
-  const S q = radius_m / (S(4) * std::max(h_m, h_min_m));
-  return S(1) / (S(1) - q * q);
+  const S h4 = S(4) * std::max(h_m, h_min_m);  // 1 / (1 - (r / 4h)^2) = (4h)^2 / ((4h)^2 - r^2): one division
+  return h4 * h4 / (h4 * h4 - radius_m * radius_m);
 }
 
 /// What the aerodynamics adds at one state: the wind there, the force (world) and torque
@@ -90,30 +90,44 @@ class AerodynamicsT {
         h_min_(static_cast<S>(aero.ground_effect_min_height_radii * aero.ground_effect_rotor_radius_m)) {
     for (int i = 0; i < model::kRotors; ++i) {
       const model::Rotor& r = plant.rotors[static_cast<std::size_t>(i)];
-      r_.col(i) = Eigen::Vector3d(r.arm_length_m * std::cos(r.angle_rad), r.arm_length_m * std::sin(r.angle_rad), 0.0).cast<S>();
+      r_xy_.col(i) = Eigen::Vector2d(r.arm_length_m * std::cos(r.angle_rad), r.arm_length_m * std::sin(r.angle_rad)).cast<S>();
+      r2_(i) = static_cast<S>(r.arm_length_m * r.arm_length_m);
     }
   }
 
-  /// Once per plant step, before its stages: the turbulence sample of the step.
-  void advance() noexcept { wind_.advance(); }
+  /// Once per plant step, before its stages: the wind of the step that starts at time t at p.
+  void advance(S t, const Vector3& p) noexcept { wind_.advance(t, p); }
+  const WindFieldT<S>& wind() const noexcept { return wind_; }
 
-  AeroTermsT<S> terms(S t, const Vector3& p, const Vector3& v, const Matrix3& R, const Vector3& omega,
+  /// The terms at one stage's state, in the wind of the current step.
+  AeroTermsT<S> terms(const Vector3& p, const Vector3& v, const Matrix3& R, const Vector3& omega,
                       const model::RotorVectorT<S>& rotor_speed_radps) const noexcept {
     AeroTermsT<S> a;
-    a.wind_mps = wind_.at(t, p);
+    a.wind_mps = wind_.current();
     if (rotor_drag_ || body_drag_) {
-      const Vector3 va = R.transpose() * (v - a.wind_mps);  // body
+      const Vector3 va_world = v - a.wind_mps;
+      // |v_a| from the world-frame vector: the square root need not wait for the rotation.
+      const S speed = body_drag_ ? va_world.norm() : S(0);
+      const Vector3 va = R.transpose() * va_world;  // body
       Vector3 f = Vector3::Zero();
       if (rotor_drag_) {
-        for (int i = 0; i < model::kRotors; ++i) {
-          Vector3 vi = va + omega.cross(r_.col(i));
-          vi.z() = S(0);  // in the rotor plane
-          const Vector3 H = -k_d_ * std::abs(rotor_speed_radps(i)) * vi;
-          f += H;
-          a.drag_torque_Nm += r_.col(i).cross(H);
-        }
+        // sum_i H_i and sum_i r_i x H_i in closed form (one pass, not four cross products; r_i
+        // lies in the body x-y plane): with W = sum |Omega_i|, m = sum |Omega_i| r_i and
+        // I = sum |Omega_i| |r_i|^2, P (omega x r_i) = omega_z (-r_iy, r_ix, 0) and
+        // r_i x P (omega x r_i) = (0, 0, omega_z |r_i|^2), so
+        //   sum H_i = -K_d (W P v_a + omega_z (-m_y, m_x, 0)),
+        //   sum r_i x H_i = -K_d (m x P v_a + (0, 0, omega_z I)) = -K_d (0, 0, m_x v_ay - m_y v_ax + omega_z I):
+        // forces in the plane of the centre of mass have a yaw moment only.
+        const model::RotorVectorT<S> w = rotor_speed_radps.cwiseAbs();
+        const S W = w.sum();
+        const Eigen::Matrix<S, 2, 1> m = r_xy_ * w;
+        const S I = r2_.dot(w);
+        const S wz = omega.z();
+        f.x() = -k_d_ * (W * va.x() - wz * m.y());
+        f.y() = -k_d_ * (W * va.y() + wz * m.x());
+        a.drag_torque_Nm = Vector3(S(0), S(0), -k_d_ * (m.x() * va.y() - m.y() * va.x() + wz * I));
       }
-      if (body_drag_) f -= va.norm() * c_body_.cwiseProduct(va);
+      if (body_drag_) f -= speed * c_body_.cwiseProduct(va);
       a.drag_force_N = R * f;
     }
     if (ground_effect_) a.thrust_ratio = ground_effect_ratio<S>(-p.z(), radius_, h_min_);
@@ -126,7 +140,8 @@ class AerodynamicsT {
   Vector3 c_body_ = Vector3::Zero();
   bool rotor_drag_ = false, body_drag_ = false, ground_effect_ = false;
   S radius_ = S(0), h_min_ = S(0);
-  Eigen::Matrix<S, 3, model::kRotors> r_ = Eigen::Matrix<S, 3, model::kRotors>::Zero();  ///< rotor positions, body
+  Eigen::Matrix<S, 2, model::kRotors> r_xy_ = Eigen::Matrix<S, 2, model::kRotors>::Zero();  ///< rotor positions, body x-y
+  model::RotorVectorT<S> r2_ = model::RotorVectorT<S>::Zero();  ///< |r_i|^2
 };
 
 using Aerodynamics = AerodynamicsT<double>;

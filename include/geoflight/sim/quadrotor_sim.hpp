@@ -20,8 +20,9 @@
 //
 // Aerodynamics (set_aerodynamics, aerodynamics.hpp; off by default): rotor and body drag from
 // the air-relative velocity in a wind field, and ground effect on the thrust, re-evaluated at
-// every stage like the other forces. The wind's turbulence is drawn once per step, before the
-// stages, and held over them. Off, the step's arithmetic is exactly what it was without them.
+// every stage like the other forces. The wind is evaluated once per step, before the stages (a
+// new turbulence sample, the gusts at the step's start time, the mean's profile at its start
+// position), and held over them: the four stages see one air. Off, the step's arithmetic is exactly what it was without them.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -133,7 +134,8 @@ class QuadrotorSimT {
   }
   bool aerodynamics_enabled() const noexcept { return aero_on_; }
 
-  /// The aerodynamics at the current state, for the log: the wind (world, m/s), the whole
+  /// The aerodynamics at the current state, for the log: the wind of the step that ended here
+  /// (world, m/s), the whole
   /// aerodynamic force (world, N: the drags and the ground effect's extra thrust) and torque
   /// (body, N m). Zero when they are off.
   struct AeroReadout {
@@ -144,7 +146,7 @@ class QuadrotorSimT {
   AeroReadout aerodynamics() const noexcept {
     AeroReadout r;
     if (!aero_on_) return r;
-    const AeroTermsT<S> a = aero_.terms(static_cast<S>(t_), x_.p, x_.v, x_.R, x_.omega, x_.rotor_speed_radps);
+    const AeroTermsT<S> a = aero_.terms(x_.p, x_.v, x_.R, x_.omega, x_.rotor_speed_radps);
     const Vector4 w = wrench_applied_ ? wrench_ : Vector4(A_eff_ * x_.rotor_speed_radps.cwiseAbs2());
     const S extra = a.thrust_ratio - S(1);
     r.wind_mps = a.wind_mps;
@@ -222,7 +224,7 @@ class QuadrotorSimT {
  private:
   template <class Disturbance>
   void integrate(const Disturbance& disturbance) noexcept {
-    if (aero_on_) aero_.advance();
+    if (aero_on_) aero_.advance(static_cast<S>(t_), x_.p);
     const S h = h_;
     const double h_t = params_.dt_s;  // time advances in double (see the class comment)
     const Derivative k1 = derivative(static_cast<S>(t_), x_, disturbance);
@@ -265,10 +267,12 @@ class QuadrotorSimT {
     Vector3 f(ext.f_e_N.x(), ext.f_e_N.y(), ext.f_e_N.z() + mass_kg_ * gravity_mps2_);
     Vector3 tau_ext = ext.tau_e_Nm;
     if (aero_on_) {
-      const AeroTermsT<S> a = aero_.terms(t, x.p, x.v, x.R, x.omega, x.rotor_speed_radps);
-      w(0) *= a.thrust_ratio;  // ground effect: the thrust and its moments, not the drag torque
-      w(1) *= a.thrust_ratio;
-      w(3) *= a.thrust_ratio;
+      const AeroTermsT<S> a = aero_.terms(x.p, x.v, x.R, x.omega, x.rotor_speed_radps);
+      if (a.thrust_ratio != S(1)) {  // ground effect: the thrust and its moments, not the drag torque
+        w(0) *= a.thrust_ratio;
+        w(1) *= a.thrust_ratio;
+        w(3) *= a.thrust_ratio;
+      }
       f += a.drag_force_N;
       tau_ext += a.drag_torque_Nm;
     }

@@ -109,7 +109,6 @@ struct DrydenParams {
   double altitude_m = 10.0;     ///< h of the scale lengths and intensities (3.048-304.8 m)
   double airspeed_mps = 5.0;    ///< V: the speed the frozen field passes the vehicle at
   std::uint64_t seed = 1;
-  double rate_hz = 0.0;         ///< 0: a new sample every plant step; else at this rate (<= the step rate)
 };
 
 /// Scale lengths (m) and intensities (m/s) of the low-altitude model at altitude h:
@@ -154,6 +153,13 @@ struct WindParams {
   std::array<GustParams, kMaxGusts> gusts{};
   int gust_count = 0;
   DrydenParams dryden;
+  /// The rate of the wind's slow parts (0 or above the plant's rate: every step): a new
+  /// turbulence sample (exact for its period, held in between), the mean's profile factor
+  /// (held), and the nodes the gusts are interpolated linearly between. 100 Hz keeps the
+  /// generator, the logarithm and the cosines off the 1 kHz step; above its 50 Hz Nyquist
+  /// frequency the moderate spectrum at 10 m and 5 m/s holds 0.15 % of the w variance, and a
+  /// 1 s gust's interpolation error is 2.5e-4 of its amplitude.
+  double update_rate_hz = 100.0;
 
   bool enabled() const noexcept { return !mean_mps.isZero() || gust_count > 0 || dryden.enabled; }
 
@@ -178,8 +184,8 @@ struct WindParams {
         return fail("turbulence.altitude_m", "must be in [3.048, 304.8] m (10-1000 ft, the low-altitude model)");
       if (!(dryden.airspeed_mps >= 0.1 && dryden.airspeed_mps <= 100.0))
         return fail("turbulence.airspeed_mps", "must be in [0.1, 100] m/s");
-      if (!(dryden.rate_hz >= 0.0 && std::isfinite(dryden.rate_hz))) return fail("turbulence.rate_hz", "must be finite and >= 0");
     }
+    if (!(update_rate_hz >= 0.0 && std::isfinite(update_rate_hz))) return fail("update_rate_hz", "must be finite and >= 0");
     return {};
   }
 #if GEOFLIGHT_HAS_EXCEPTIONS
@@ -273,8 +279,12 @@ class DrydenTurbulence {
   Eigen::Vector3d uvw_ = Eigen::Vector3d::Zero();
 };
 
-/// The wind at the vehicle, in the plant's scalar S. advance(t) once per plant step (before
-/// its RK4 stages) draws the turbulence for the step; at(t, p) is the wind at a stage.
+/// The wind at the vehicle, in the plant's scalar S. advance(t, p) once per plant step, before
+/// its RK4 stages, gives the wind of the step that starts at time t at position p; current()
+/// is that wind, held over the four stages, so that they see one consistent air (a 1-cosine
+/// gust of 1 s changes by at most pi A dt / d = 0.3 % of its amplitude over a 1 ms step). Every
+/// update_rate_hz period the slow parts are renewed: a turbulence sample, the mean's profile
+/// factor at p, and the gusts at the period's two ends, between which each step interpolates.
 template <class S>
 class WindFieldT {
  public:
@@ -294,11 +304,13 @@ class WindFieldT {
                                              static_cast<S>(2.0 * math::kPi / g.duration_s),
                                              (0.5 * g.amplitude_mps).cast<S>()};
     }
+    const double rate = p.update_rate_hz > 0.0 ? std::min(p.update_rate_hz, 1.0 / dt_s) : 1.0 / dt_s;
+    steps_per_sample_ = std::max(1, static_cast<int>(std::lround(1.0 / (rate * dt_s))));
+    period_s_ = static_cast<S>(steps_per_sample_ * dt_s);
+    inv_steps_ = static_cast<S>(1.0 / steps_per_sample_);
     turbulent_ = p.dryden.enabled;
     if (turbulent_) {
-      const double rate = p.dryden.rate_hz > 0.0 ? std::min(p.dryden.rate_hz, 1.0 / dt_s) : 1.0 / dt_s;
-      steps_per_sample_ = std::max<long long>(1, std::llround(1.0 / (rate * dt_s)));
-      turbulence_ = DrydenTurbulence(p.dryden, static_cast<double>(steps_per_sample_) * dt_s);
+      turbulence_ = DrydenTurbulence(p.dryden, steps_per_sample_ * dt_s);
       // Turbulence axes: u along the horizontal mean wind (north without one), v to its
       // right (horizontal), w down.
       Eigen::Vector3d u(p.mean_mps.x(), p.mean_mps.y(), 0.0);
@@ -314,29 +326,44 @@ class WindFieldT {
 
   bool turbulent() const noexcept { return turbulent_; }
 
-  /// Draws the turbulence for the step that starts now (every steps_per_sample steps).
-  void advance() noexcept {
-    if (!turbulent_) return;
-    if (++step_count_ < steps_per_sample_) return;
-    step_count_ = 0;
-    hold_ = axes_ * turbulence_.step().cast<S>();
+  /// The step that starts at time t at position p: a new turbulence sample (every
+  /// steps_per_sample steps) and the wind of the step.
+  void advance(S t, const Vector3& p) noexcept {
+    if (step_count_ == 0) {  // a new period: its slow parts
+      if (turbulent_) hold_ = axes_ * turbulence_.step().cast<S>();
+      mean_here_ = profile_ ? Vector3(mean_ * profile_factor(p)) : mean_;
+      if (gust_count_ > 0) {
+        gust0_ = gusts_at(t);
+        gust1_ = gusts_at(t + period_s_);
+      }
+    }
+    current_ = mean_here_ + hold_;
+    if (gust_count_ > 0) current_ += gust0_ + (static_cast<S>(step_count_) * inv_steps_) * (gust1_ - gust0_);
+    if (++step_count_ == steps_per_sample_) step_count_ = 0;
+  }
+  /// The wind of the current step, world NED, m/s.
+  const Vector3& current() const noexcept { return current_; }
+
+  /// The wind velocity (world NED, m/s) at time t and position p, with the current
+  /// turbulence sample.
+  Vector3 at(S t, const Vector3& p) const noexcept {
+    return (profile_ ? Vector3(mean_ * profile_factor(p)) : mean_) + gusts_at(t) + hold_;
   }
 
-  /// The wind velocity (world NED, m/s) at time t and position p.
-  Vector3 at(S t, const Vector3& p) const noexcept {
-    Vector3 w = mean_;
-    if (profile_) {
-      const S h = -p.z();
-      w *= h > z0_ ? std::log(h / z0_) * inv_log_ref_ : S(0);
-    }
+ private:
+  S profile_factor(const Vector3& p) const noexcept {
+    const S h = -p.z();
+    return h > z0_ ? std::log(h / z0_) * inv_log_ref_ : S(0);
+  }
+  Vector3 gusts_at(S t) const noexcept {
+    Vector3 w = Vector3::Zero();
     for (int i = 0; i < gust_count_; ++i) {
       const Gust& g = gusts_[static_cast<std::size_t>(i)];
       if (t >= g.start && t <= g.end) w += (S(1) - std::cos(g.omega * (t - g.start))) * g.half_amplitude;
     }
-    return w + hold_;
+    return w;
   }
 
- private:
   struct Gust {
     S start = S(0), end = S(0), omega = S(0);
     Vector3 half_amplitude = Vector3::Zero();
@@ -350,7 +377,10 @@ class WindFieldT {
   DrydenTurbulence turbulence_;
   Eigen::Matrix<S, 3, 3> axes_ = Eigen::Matrix<S, 3, 3>::Identity();
   Vector3 hold_ = Vector3::Zero();  ///< the turbulence of this step, world
-  long long steps_per_sample_ = 1, step_count_ = 0;
+  Vector3 current_ = Vector3::Zero();
+  Vector3 mean_here_ = Vector3::Zero(), gust0_ = Vector3::Zero(), gust1_ = Vector3::Zero();
+  int steps_per_sample_ = 1, step_count_ = 0;
+  S period_s_ = S(0), inv_steps_ = S(1);
 };
 
 using WindField = WindFieldT<double>;
