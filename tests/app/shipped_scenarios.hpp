@@ -1,6 +1,8 @@
 #pragma once
 // The shipped scenarios that fly without a map: the obstacle-free ones and the offline APF
-// missions (apf_offline and apf_dynamic), for value-parameterised tests over all of them.
+// missions (apf_offline and apf_dynamic), for value-parameterised tests over all of them. The
+// turbulence pairs and ground_effect.yaml fly their whole duration on purpose (their RMS is
+// taken over it) and are flown by test_aerodynamics_flights.cpp.
 
 #include <gtest/gtest.h>
 
@@ -11,7 +13,8 @@ namespace geoflight::test {
 
 inline auto mapless_shipped_scenarios() {
   return ::testing::Values("free_flight.yaml", "disturbance_rejection.yaml", "mass_estimation.yaml",
-                           "gazebo_offline.yaml", "simulink_offline.yaml", "dynamic_apf.yaml");
+                           "gazebo_offline.yaml", "simulink_offline.yaml", "dynamic_apf.yaml",
+                           "gazebo_offline_gusty.yaml");
 }
 
 /// "free_flight.yaml" -> "freeflight": a GoogleTest name.

@@ -123,6 +123,18 @@ disturbances:
   - {type: constant, start_s: 1, end_s: 2, force_N: [0.1, 0, 0], torque_Nm: [0, 0, 0.01]}
   - {type: sinusoid, force_N: [0, 0.1, 0], frequency_hz: 0.5, phase_deg: 90}
   - {type: wind_drag, wind_mps: [2, 0, 0], drag_coefficient_Ns2pm2: 0.05}
+wind:
+  mean_mps: [3, 1, 0]
+  profile_reference_height_m: 6.096
+  roughness_length_m: 0.0457
+  gusts:
+    - {start_s: 1, duration_s: 2, amplitude_mps: [1, 0, 0]}
+  turbulence: {model: dryden, intensity: light, altitude_m: 10, airspeed_mps: 4, seed: 3}
+  update_rate_hz: 200
+aerodynamics:
+  rotor_drag_Ns_per_m_rad: 8.06428e-5
+  body_drag_Ns2pm2: [0.005, 0.005, 0.01]
+  ground_effect: {rotor_radius_m: 0.1, min_height_radii: 0.5}
 estimator: {enabled: true, order: 2, cutoff_radps: 8, compensate: true, adapt_mass: false}
 faults:
   rotors:

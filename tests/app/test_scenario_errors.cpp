@@ -95,6 +95,25 @@ TEST(ScenarioErrors, EachErrorClassNamesFileLineColumnAndKey) {
   expect_each_rejected(cases);
 }
 
+TEST(ScenarioErrors, BadWindAndAerodynamicsNameTheirKeys) {
+  const std::string g = kGood;
+  const std::vector<Case> cases = {
+      {"intensity", g + "wind:\n  turbulence: {intensity: strong, altitude_m: 10, airspeed_mps: 3}\n",
+       "wind.turbulence.intensity", 14},
+      {"altitude below 10 ft", g + "wind:\n  turbulence: {intensity: moderate, altitude_m: 1, airspeed_mps: 3}\n",
+       "wind.turbulence.altitude_m", 14},
+      {"no convection speed", g + "wind:\n  turbulence: {intensity: moderate, altitude_m: 10}\n",
+       "wind.turbulence.airspeed_mps", 14},
+      {"gust duration", g + "wind:\n  gusts:\n    - {start_s: 1, amplitude_mps: [1, 0, 0]}\n", "wind.gusts[0].duration_s",
+       15},
+      {"mean wind", g + "wind:\n  mean_mps: [90, 90, 0]\n", "wind.mean_mps", 14},
+      {"negative rotor drag", g + "aerodynamics:\n  rotor_drag_Ns_per_m_rad: -1\n", "aerodynamics.rotor_drag_Ns_per_m_rad", 14},
+      {"ground-effect clamp", g + "aerodynamics:\n  ground_effect: {rotor_radius_m: 0.1, min_height_radii: 0.2}\n",
+       "aerodynamics.ground_effect.min_height_radii", 14},
+  };
+  expect_each_rejected(cases);
+}
+
 TEST(ScenarioErrors, BrokenYamlAndMissingFilesAreBadInput) {
   EXPECT_EQ(run_uav_sim("frame: NED\nmission: [unclosed\n").exit_code, 2);
   const Result r = run_uav_sim(kGood, "--set controller.K_pp=[1,1,1]");

@@ -1,6 +1,6 @@
 // Timing of the flight loop's step calls on one core: controller (outer + inner +
 // allocation) on one fixed state and on a ring of varied ones (in double and in float), one
-// RK4 plant step, one full 1 kHz closed-loop step, and the latency distributions of 1e6 ring
+// RK4 plant step (also with every aerodynamic model on), one full 1 kHz closed-loop step, and the latency distributions of 1e6 ring
 // controller steps and of 1e6 loop steps (p50, p99, p99.9, max in ns).
 
 #include <benchmark/benchmark.h>
@@ -170,6 +170,31 @@ static void BM_Rk4Step(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Rk4Step);
+
+// The same step with every aerodynamic model on (docs/aerodynamics.md): rotor drag, body
+// drag, ground effect, a mean wind with its height profile, a gust and Dryden turbulence
+// sampled every step. Issue 21 holds it within 1.5x of BM_Rk4Step.
+static void BM_Rk4StepAerodynamics(benchmark::State& state) {
+  Fixture f;
+  sim::AeroParams a;
+  a.rotor_drag_Ns_per_m_rad = 8.06428e-5;
+  a.body_drag_Ns2pm2 = Eigen::Vector3d(0.05, 0.05, 0.1);
+  a.ground_effect_rotor_radius_m = 0.1;
+  sim::WindParams w;
+  w.mean_mps = Eigen::Vector3d(5.0, 0.0, 0.0);
+  w.profile_reference_height_m = 6.096;
+  w.gust_count = 1;
+  w.gusts[0] = {0.0, 1e9, Eigen::Vector3d(2.0, 1.0, 0.0)};  // active at every stage
+  w.dryden.enabled = true;
+  if (f.plant.set_aerodynamics(a, w)) state.SkipWithError("aerodynamics refused");
+  const model::RotorVector cmd(655.0, 662.0, 658.0, 661.0);
+  for (auto _ : state) {
+    f.plant.step(cmd);
+    benchmark::DoNotOptimize(f.plant.state());
+    if (f.plant.state().p.z() < -1e3) f.plant.reset(state::RigidBodyState{});
+  }
+}
+BENCHMARK(BM_Rk4StepAerodynamics);
 
 static void BM_ClosedLoopStep(benchmark::State& state) {
   Fixture f;

@@ -2,6 +2,7 @@
 // -Werror (core_headers_no_exceptions in tests/CMakeLists.txt): the whole class, and its
 // templated steps with each disturbance the library ships, so that a double constant or a
 // double function call in the per-step code fails the build.
+#include "geoflight/sim/aerodynamics.hpp"
 #include "geoflight/sim/disturbance.hpp"
 #include "geoflight/sim/quadrotor_sim.hpp"
 #include "geoflight/state/rigid_body_state.hpp"
@@ -21,4 +22,10 @@ template void sim::QuadrotorSimF::step_wrench<sim::ConstantWrenchF>(const state:
                                                                     const sim::ConstantWrenchF&) noexcept;
 template void sim::QuadrotorSimF::step_wrench<sim::DisturbancesF>(const state::WrenchF&,
                                                                   const sim::DisturbancesF&) noexcept;
+}  // namespace geoflight
+
+namespace geoflight {
+template class sim::WindFieldT<float>;
+template class sim::AerodynamicsT<float>;
+template float sim::ground_effect_ratio<float>(float, float, float) noexcept;
 }  // namespace geoflight

@@ -254,3 +254,36 @@ TEST(NoAllocation, TheRemainingPerCycleCallsOfTheCoreDoNotTouchTheHeap) {
   EXPECT_GE(escape.local_minima_detected(), 1) << "the escape never circulated";
 }
 
+
+// The plant with every aerodynamic model and wind field on: rotor and body drag, ground
+// effect, mean wind with its profile, a gust and Dryden turbulence; both plant steps and the
+// log's readout.
+TEST(NoAllocation, AerodynamicPlantStepsDoNotTouchTheHeap) {
+  const model::QuadrotorParams v = model::ardrone();
+  sim::QuadrotorSim plant(v, sim::SimParams{});
+  sim::AeroParams a;
+  a.rotor_drag_Ns_per_m_rad = 8.06428e-5;
+  a.body_drag_Ns2pm2 = Eigen::Vector3d(0.05, 0.05, 0.1);
+  a.ground_effect_rotor_radius_m = 0.1;
+  sim::WindParams w;
+  w.mean_mps = Eigen::Vector3d(3.0, 1.0, 0.0);
+  w.profile_reference_height_m = 6.096;
+  w.gust_count = 1;
+  w.gusts[0] = {0.5, 1.0, Eigen::Vector3d(2.0, 0.0, 0.0)};
+  w.dryden.enabled = true;
+  ASSERT_FALSE(plant.set_aerodynamics(a, w));
+  state::RigidBodyState x0;
+  x0.p.z() = -2.0;
+  x0.rotor_speed_radps.setConstant(650.0);
+  plant.reset(x0);
+
+  const long before = g_allocations.load();
+  double sink = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    if (k % 2) plant.step(model::RotorVector::Constant(655.0));
+    else plant.step_wrench(state::Wrench{14.9, Eigen::Vector3d::Zero()});
+    sink += plant.aerodynamics().force_N.x();
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(sink));
+}
