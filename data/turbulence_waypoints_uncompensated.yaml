@@ -1,0 +1,39 @@
+# turbulence_waypoints.yaml without compensation: the same vehicle, air and seed, the
+# estimator running (logged) but not fed to the controller
+# (tests/app/test_aerodynamics_flights.cpp compares the pair).
+frame: NED
+name: turbulence_waypoints_uncompensated
+vehicle:
+  layout: x
+  mass_kg: 1.52
+controller:           # Table I
+  K_p: [6, 6, 6]
+  K_v: [4.7, 4.7, 4.7]
+  K_R: [2, 2.3, 0.15]
+  K_omega: [0.4, 0.52, 0.18]
+simulator:
+  dt_s: 0.001
+  duration_s: 50
+  seed: 2021
+start:
+  position_m: [0, 0, -10]
+mission:
+  type: waypoints
+  goal_tolerance_m: 1.0
+  stop_when_done: false
+  waypoints:
+    - {t_s: 0, position_m: [0, 0, -10]}
+    - {t_s: 15, position_m: [20, 0, -10]}
+    - {t_s: 25, position_m: [20, 20, -10]}
+    - {t_s: 40, position_m: [0, 0, -10]}
+wind:
+  mean_mps: [5, 0, 0]
+  turbulence: {model: dryden, intensity: moderate, altitude_m: 10}
+aerodynamics:
+  rotor_drag_Ns_per_m_rad: 8.06428e-5
+  body_drag_Ns2pm2: [0.005, 0.005, 0.01]
+estimator:
+  enabled: true
+  order: 1
+  cutoff_radps: 8
+  compensate: false
