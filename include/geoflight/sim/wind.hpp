@@ -198,7 +198,7 @@ struct WindParams {
 /// u: x' = -a x + n, y = sigma sqrt(2a) x (a = V/L_u, n unit white noise): |H|^2 gives Phi_u.
 /// v, w: x1' = -a x1 + n, x2' = -a x2 + x1, y = g (x1 + a (1/sqrt3 - 1) x2), g = sigma sqrt(3a):
 /// y = g (s + a/sqrt3)/(s + a)^2 n, whose PSD is Phi_v,w. Stationary covariance P (the
-/// Lyapunov equation A P + P A' + B B' = 0) is P = diag-free [[1/(2a), 1/(4a^2)], [., 1/(4a^3)]];
+/// Lyapunov equation A P + P A' + B B' = 0) is P = [[1/(2a), 1/(4a^2)], [1/(4a^2), 1/(4a^3)]];
 /// the exact discrete model is x_k+1 = Phi x_k + w_k with Phi = e^(AT) = e^(-aT) [[1, 0], [T, 1]]
 /// and cov(w) = P - Phi P Phi' (stationarity), drawn through its Cholesky factor.
 /// Internally double (one update per step); the output is rounded to the plant's scalar.
