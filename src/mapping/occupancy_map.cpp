@@ -239,8 +239,8 @@ void walk_occupied(const octomap::OcTree& tree, const Eigen::Vector3d& q, double
 // voxels and their values alone (every collapsible node collapsed, every inner node the
 // maximum of its children). The planner reads the octree only when it walks a new
 // neighbourhood (online_apf.cpp: about once a metre flown), so a voxel that a few scans in
-// a row clear is written once, not once a scan: on gazebo_online.yaml that halved the
-// map update's cost (docs/performance.md).
+// a row clear is written once, not once a scan: on gazebo_online.yaml the map update a scan
+// fell from 316-343 us to 138-187 us (docs/performance.md, 2026-12-17 22:08 UTC).
 struct OccupancyMap::Impl {
   OccupancyMapParams params;
   std::shared_ptr<octomap::OcTree> tree;  // shared with fcl::OcTree
