@@ -100,7 +100,7 @@ class AerodynamicsT {
   const WindFieldT<S>& wind() const noexcept { return wind_; }
 
   /// The terms at one stage's state, in the wind of the current step.
-  AeroTermsT<S> terms(const Vector3& p, const Vector3& v, const Matrix3& R, const Vector3& omega,
+  [[gnu::always_inline]] AeroTermsT<S> terms(const Vector3& p, const Vector3& v, const Matrix3& R, const Vector3& omega,
                       const model::RotorVectorT<S>& rotor_speed_radps) const noexcept {
     AeroTermsT<S> a;
     a.wind_mps = wind_.current();
