@@ -74,7 +74,7 @@ std::string scene_json(const scenario::Scenario& sc) {
   Json rotors = Json::array();
   for (const model::Rotor& r : sc.plant.rotors) {
     Json rj;
-    rj["position_m"] = vec3(Eigen::Vector3d(r.arm_length_m * std::cos(r.angle_rad), r.arm_length_m * std::sin(r.angle_rad), 0.0));
+    rj["position_m"] = vec3(r.position_m());
     rj["spin_direction"] = r.spin_direction;
     rotors.push_back(std::move(rj));
   }

@@ -34,6 +34,10 @@ struct Rotor {
   double spin_down_time_constant_s = 0.025;   ///< first-order lag when decelerating
 
   double c_Q() const noexcept { return c_T * c_Q_over_c_T_m; }
+  /// The rotor hub in the body frame, m: l (cos a, sin a, 0).
+  Eigen::Vector3d position_m() const noexcept {
+    return {arm_length_m * std::cos(angle_rad), arm_length_m * std::sin(angle_rad), 0.0};
+  }
 };
 
 struct QuadrotorParams {
@@ -83,8 +87,9 @@ inline Eigen::Matrix4d allocation_matrix(const QuadrotorParams& p) noexcept {
   Eigen::Matrix4d A;
   for (int i = 0; i < kRotors; ++i) {
     const Rotor& r = p.rotors[i];
-    A(0, i) = -r.arm_length_m * std::sin(r.angle_rad) * r.c_T;
-    A(1, i) = r.arm_length_m * std::cos(r.angle_rad) * r.c_T;
+    const Eigen::Vector3d l = r.position_m();
+    A(0, i) = -l.y() * r.c_T;
+    A(1, i) = l.x() * r.c_T;
     A(2, i) = r.spin_direction * r.c_Q();
     A(3, i) = r.c_T;
   }

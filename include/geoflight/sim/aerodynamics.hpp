@@ -75,23 +75,23 @@ template <class S>
 class AerodynamicsT {
  public:
   using Vector3 = Eigen::Matrix<S, 3, 1>;
+  using Vector4 = Eigen::Matrix<S, 4, 1>;
   using Matrix3 = Eigen::Matrix<S, 3, 3>;
 
   AerodynamicsT() noexcept = default;
   /// `aero` and `wind` must pass their check(); dt_s is the plant's step.
   AerodynamicsT(const model::QuadrotorParams& plant, const AeroParams& aero, const WindParams& wind, double dt_s) noexcept
       : wind_(wind, dt_s),
-        k_d_(static_cast<S>(aero.rotor_drag_Ns_per_m_rad)),
         c_body_(aero.body_drag_Ns2pm2.cast<S>()),
-        rotor_drag_(aero.rotor_drag_Ns_per_m_rad > 0.0),
-        body_drag_(!aero.body_drag_Ns2pm2.isZero()),
+        drag_(aero.rotor_drag_Ns_per_m_rad > 0.0 || !aero.body_drag_Ns2pm2.isZero()),
         ground_effect_(aero.ground_effect_rotor_radius_m > 0.0),
         radius_(static_cast<S>(aero.ground_effect_rotor_radius_m)),
         h_min_(static_cast<S>(aero.ground_effect_min_height_radii * aero.ground_effect_rotor_radius_m)) {
+    const double k_d = aero.rotor_drag_Ns_per_m_rad;
     for (int i = 0; i < model::kRotors; ++i) {
       const model::Rotor& r = plant.rotors[static_cast<std::size_t>(i)];
-      r_xy_.col(i) = Eigen::Vector2d(r.arm_length_m * std::cos(r.angle_rad), r.arm_length_m * std::sin(r.angle_rad)).cast<S>();
-      r2_(i) = static_cast<S>(r.arm_length_m * r.arm_length_m);
+      const Eigen::Vector3d l = r.position_m();
+      kd_moments_.col(i) = (k_d * Eigen::Vector4d(1.0, l.x(), l.y(), r.arm_length_m * r.arm_length_m)).cast<S>();
     }
   }
 
@@ -104,31 +104,24 @@ class AerodynamicsT {
                       const model::RotorVectorT<S>& rotor_speed_radps) const noexcept {
     AeroTermsT<S> a;
     a.wind_mps = wind_.current();
-    if (rotor_drag_ || body_drag_) {
+    if (drag_) {
+      // Both drags in one pass, branch-free (a drag that is off has zero coefficients). In the
+      // body frame, with K_d W = sum_i K_d |Omega_i|, K_d m = sum_i K_d |Omega_i| r_i and
+      // K_d I = sum_i K_d |Omega_i| |r_i|^2 (one 4x4 product, kd_moments_):
+      //   sum_i H_i - |v_a| C v_a = -diag(K_d W + |v_a| c_x, K_d W + |v_a| c_y, |v_a| c_z) v_a
+      //                             - K_d omega_z (-m_y, m_x, 0),
+      // because P (omega x r_i) = omega_z (-r_iy, r_ix, 0) for r_i in the body x-y plane, and
+      //   sum_i r_i x H_i = -K_d (m x P v_a + (0, 0, omega_z I)) = -K_d (0, 0, m_x v_ay - m_y v_ax + omega_z I):
+      // forces in the plane of the centre of mass have a yaw moment only.
       const Vector3 va_world = v - a.wind_mps;
-      // |v_a| from the world-frame vector: the square root need not wait for the rotation.
-      const S speed = body_drag_ ? va_world.norm() : S(0);
-      const Vector3 va = R.transpose() * va_world;  // body
-      Vector3 f = Vector3::Zero();
-      if (rotor_drag_) {
-        // sum_i H_i and sum_i r_i x H_i in closed form (one pass, not four cross products; r_i
-        // lies in the body x-y plane): with W = sum |Omega_i|, m = sum |Omega_i| r_i and
-        // I = sum |Omega_i| |r_i|^2, P (omega x r_i) = omega_z (-r_iy, r_ix, 0) and
-        // r_i x P (omega x r_i) = (0, 0, omega_z |r_i|^2), so
-        //   sum H_i = -K_d (W P v_a + omega_z (-m_y, m_x, 0)),
-        //   sum r_i x H_i = -K_d (m x P v_a + (0, 0, omega_z I)) = -K_d (0, 0, m_x v_ay - m_y v_ax + omega_z I):
-        // forces in the plane of the centre of mass have a yaw moment only.
-        const model::RotorVectorT<S> w = rotor_speed_radps.cwiseAbs();
-        const S W = w.sum();
-        const Eigen::Matrix<S, 2, 1> m = r_xy_ * w;
-        const S I = r2_.dot(w);
-        const S wz = omega.z();
-        f.x() = -k_d_ * (W * va.x() - wz * m.y());
-        f.y() = -k_d_ * (W * va.y() + wz * m.x());
-        a.drag_torque_Nm = Vector3(S(0), S(0), -k_d_ * (m.x() * va.y() - m.y() * va.x() + wz * I));
-      }
-      if (body_drag_) f -= speed * c_body_.cwiseProduct(va);
+      const S speed = va_world.norm();  // from the world vector: the root need not wait for R'
+      const Vector3 va = R.transpose() * va_world;
+      const Vector4 g = kd_moments_ * rotor_speed_radps.cwiseAbs();  // K_d (W, m_x, m_y, I)
+      const S wz = omega.z();
+      const Vector3 d = speed * c_body_ + Vector3(g(0), g(0), S(0));
+      const Vector3 f = Vector3(wz * g(2), -wz * g(1), S(0)) - d.cwiseProduct(va);
       a.drag_force_N = R * f;
+      a.drag_torque_Nm = Vector3(S(0), S(0), g(2) * va.x() - g(1) * va.y() - wz * g(3));
     }
     if (ground_effect_) a.thrust_ratio = ground_effect_ratio<S>(-p.z(), radius_, h_min_);
     return a;
@@ -136,12 +129,11 @@ class AerodynamicsT {
 
  private:
   WindFieldT<S> wind_;
-  S k_d_ = S(0);
   Vector3 c_body_ = Vector3::Zero();
-  bool rotor_drag_ = false, body_drag_ = false, ground_effect_ = false;
+  bool drag_ = false, ground_effect_ = false;
   S radius_ = S(0), h_min_ = S(0);
-  Eigen::Matrix<S, 2, model::kRotors> r_xy_ = Eigen::Matrix<S, 2, model::kRotors>::Zero();  ///< rotor positions, body x-y
-  model::RotorVectorT<S> r2_ = model::RotorVectorT<S>::Zero();  ///< |r_i|^2
+  /// Column i: K_d (1, r_ix, r_iy, |r_i|^2), r_i rotor i's position in the body x-y plane.
+  Eigen::Matrix<S, 4, model::kRotors> kd_moments_ = Eigen::Matrix<S, 4, model::kRotors>::Zero();
 };
 
 using Aerodynamics = AerodynamicsT<double>;
