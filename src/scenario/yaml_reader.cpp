@@ -90,6 +90,19 @@ bool Section::has(const std::string& key) const {
   return n.IsDefined() && !n.IsNull();
 }
 
+bool Section::given(const YAML::Node& n, const std::string& key, const std::string& expected) const {
+  if (!n.IsDefined()) return false;
+  // `key:` with no value (or null, or --set key=): a value forgotten, not a request for the
+  // default, which leaving the key out gives.
+  if (!n.IsNull()) return true;
+  // A null has the position of what follows it: name the key's own, unless --set put it there.
+  YAML::Node at = n;
+  if (!overrides_ || overrides_->origin_of(n).empty())
+    for (const auto& kv : node_)
+      if (kv.first.IsScalar() && kv.first.Scalar() == key) at = kv.first;
+  fail_at(at, key, expected + " (or no key at all, for its default)");
+}
+
 void Section::fail(const std::string& key, const std::string& expected) const {
   const YAML::Node n = node_[key];
   fail_at(n.IsDefined() ? n : node_, key, expected);
@@ -122,13 +135,13 @@ double Section::number(const std::string& key, double lo, double hi) const {
 
 double Section::number_or(const std::string& key, double fallback, double lo, double hi) const {
   const YAML::Node n = get(key);
-  if (!n.IsDefined() || n.IsNull()) return fallback;
+  if (!given(n, key, "a number in " + range_text(lo, hi))) return fallback;
   return to_number(n, key, lo, hi);
 }
 
 int Section::integer_or(const std::string& key, int fallback, int lo, int hi) const {
   const YAML::Node n = get(key);
-  if (!n.IsDefined() || n.IsNull()) return fallback;
+  if (!given(n, key, "a whole number in " + range_text(lo, hi))) return fallback;
   const double v = to_number(n, key, lo, hi);
   if (v != std::floor(v)) fail_at(n, key, "a whole number in " + range_text(lo, hi));
   return static_cast<int>(v);
@@ -136,7 +149,7 @@ int Section::integer_or(const std::string& key, int fallback, int lo, int hi) co
 
 bool Section::boolean_or(const std::string& key, bool fallback) const {
   const YAML::Node n = get(key);
-  if (!n.IsDefined() || n.IsNull()) return fallback;
+  if (!given(n, key, "true or false")) return fallback;
   const std::string s = n.IsScalar() ? n.Scalar() : std::string();
   if (s == "true") return true;
   if (s == "false") return false;
@@ -145,7 +158,7 @@ bool Section::boolean_or(const std::string& key, bool fallback) const {
 
 std::string Section::string_or(const std::string& key, const std::string& fallback) const {
   const YAML::Node n = get(key);
-  if (!n.IsDefined() || n.IsNull()) return fallback;
+  if (!given(n, key, "a string")) return fallback;
   if (!n.IsScalar()) fail_at(n, key, "a string");
   return n.Scalar();
 }
@@ -154,10 +167,8 @@ std::string Section::choice(const std::string& key, const std::vector<std::strin
   const YAML::Node n = get(key);
   std::string options;
   for (const auto& a : allowed) options += (options.empty() ? "" : ", ") + a;
-  if (!n.IsDefined() || n.IsNull()) {
-    if (fallback) return fallback;
-    fail_at(node_, key, "one of " + options + " (required)");
-  }
+  if ((!n.IsDefined() || n.IsNull()) && !fallback) fail_at(node_, key, "one of " + options + " (required)");
+  if (!given(n, key, "one of " + options)) return fallback;
   if (n.IsScalar())
     for (const auto& a : allowed)
       if (n.Scalar() == a) return a;
@@ -167,10 +178,10 @@ std::string Section::choice(const std::string& key, const std::vector<std::strin
 std::vector<double> Section::numbers_or(const std::string& key, std::size_t n_min, std::size_t n_max,
                                         const std::vector<double>& fallback) const {
   const YAML::Node n = get(key);
-  if (!n.IsDefined() || n.IsNull()) return fallback;
   const std::string expected = n_min == n_max ? "a list of " + std::to_string(n_min) + " numbers"
                                               : "a list of " + std::to_string(n_min) + " to " +
                                                     std::to_string(n_max) + " numbers";
+  if (!given(n, key, expected)) return fallback;
   if (!n.IsSequence() || n.size() < n_min || n.size() > n_max) fail_at(n, key, expected);
   std::vector<double> out;
   for (const auto& e : n) {

@@ -29,8 +29,9 @@ class Section {
   /// section and every section read from it.
   Section(YAML::Node node, std::string path, std::string file, const OverrideNodes* overrides = nullptr);
 
-  // Each reader records `key` as known, whether or not the file gives it. A value that is
-  // absent or empty (YAML null) is the fallback.
+  // Each reader records `key` as known, whether or not the file gives it. An absent key is
+  // the fallback; a key given no value (`key:`, null, `--set key=`) is an error for a value
+  // and all defaults for a section or a list.
   double number(const std::string& key, double lo, double hi) const;
   double number_or(const std::string& key, double fallback, double lo, double hi) const;
   int integer_or(const std::string& key, int fallback, int lo, int hi) const;
@@ -70,6 +71,8 @@ class Section {
   /// "file:line:col", or "--set 'spec'" for a node an override put into the tree.
   std::string where(const YAML::Node& at) const;
   double to_number(const YAML::Node& n, const std::string& key, double lo, double hi) const;
+  /// False when `n` (the value of `key`) is absent; fails, naming `expected`, when it is null.
+  bool given(const YAML::Node& n, const std::string& key, const std::string& expected) const;
 
   YAML::Node node_;
   std::string path_, file_;

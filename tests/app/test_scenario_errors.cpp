@@ -191,3 +191,20 @@ TEST(ScenarioErrors, AWrongOverrideNamesTheCommandLine) {
     EXPECT_EQ(r.err.find("bad.yaml:1:1"), std::string::npos) << c.set << ": " << r.err;
   }
 }
+
+// A key written with no value is a value forgotten, not a request for the default (leaving
+// the key out is that): on 389920e `mass_kg:`, `K_p: ~` and `--set mission.goal_tolerance_m=`
+// flew silently with the defaults. An empty section still means all defaults (above).
+TEST(ScenarioErrors, AKeyWithNoValueIsAnError) {
+  expect_each_rejected({
+      {"empty number", replace(kGood, "mass_kg: 1.52", "mass_kg:"), "vehicle.mass_kg", 3},
+      {"null vector", replace(kGood, "K_p: [6, 6, 6]", "K_p: ~"), "controller.K_p", 5},
+      {"null choice", replace(kGood, "frame: NED", "frame: null"), "frame", 1},
+  });
+  for (const std::string set : {"mission.goal_tolerance_m=", "mission.goal_tolerance_m=null", "log.rate_hz=~"}) {
+    const Result r = run_uav_sim(kGood, "--set '" + set + "'");
+    EXPECT_EQ(r.exit_code, 2) << set << ": " << r.err;
+    EXPECT_NE(r.err.find("--set '" + set + "'"), std::string::npos) << set << ": " << r.err;
+    EXPECT_NE(r.err.find("for its default"), std::string::npos) << set << ": " << r.err;
+  }
+}
