@@ -98,7 +98,8 @@ std::string status_detail(const scenario::Scenario& sc, const Summary& s, const 
   std::ostringstream why;
   why.precision(4);
   if (s.status == "success") {
-    why << "all " << s.goals_total << " goals reached";
+    if (s.goals_total == 1) why << "the goal reached";
+    else why << "all " << s.goals_total << " goals reached";
   } else if (s.status == "collision") {
     why << "collision at t = " << s.sim_time_s << " s";
   } else if (s.status == "diverged") {
