@@ -357,8 +357,7 @@ ConnectivityReport check_connectivity(const Scenario& sc, const WorldGeneratorPa
 }
 
 GeneratedWorld generate_world_detailed(const WorldGeneratorParams& p, std::uint64_t seed) {
-  p.validate();
-  return generate_world_detailed(p, seed, base_scenario(p.mission));
+  return generate_world_detailed(p, seed, base_scenario(p.mission));  // which validates p
 }
 
 GeneratedWorld generate_world_detailed(const WorldGeneratorParams& p, std::uint64_t seed, Scenario sc) {
