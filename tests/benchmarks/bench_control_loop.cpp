@@ -16,6 +16,8 @@
 #include "geoflight/sim/quadrotor_sim.hpp"
 #include "geoflight/trajectory/min_jerk.hpp"
 
+#include "../core/fixtures.hpp"
+
 using namespace geoflight;
 
 namespace {
@@ -176,10 +178,7 @@ BENCHMARK(BM_Rk4Step);
 // sampled every step. Issue 21 holds it within 1.5x of BM_Rk4Step.
 static void BM_Rk4StepAerodynamics(benchmark::State& state) {
   Fixture f;
-  sim::AeroParams a;
-  a.rotor_drag_Ns_per_m_rad = 8.06428e-5;
-  a.body_drag_Ns2pm2 = Eigen::Vector3d(0.05, 0.05, 0.1);
-  a.ground_effect_rotor_radius_m = 0.1;
+  const sim::AeroParams a = test::every_aero_model();
   sim::WindParams w;
   w.mean_mps = Eigen::Vector3d(5.0, 0.0, 0.0);
   w.profile_reference_height_m = 6.096;

@@ -7,6 +7,7 @@
 
 #include "geoflight/control/geometric_controller.hpp"
 #include "geoflight/model/quadrotor.hpp"
+#include "geoflight/sim/aerodynamics.hpp"
 
 namespace geoflight::test {
 
@@ -17,6 +18,16 @@ inline model::QuadrotorParams asymmetric_body() {
       0.002, 0.0458929, 0.003,                   //
       -0.001, 0.003, 0.0977;
   return p;
+}
+
+/// Every aerodynamic model of the vehicle on: the ArDrone's rotor drag (RotorS), a body drag
+/// ten times RotorPy's (so that it shows) and ground effect for 0.1 m rotors.
+inline sim::AeroParams every_aero_model() {
+  sim::AeroParams a;
+  a.rotor_drag_Ns_per_m_rad = 8.06428e-5;
+  a.body_drag_Ns2pm2 = Eigen::Vector3d(0.05, 0.05, 0.1);
+  a.ground_effect_rotor_radius_m = 0.1;
+  return a;
 }
 
 /// Table III of the paper.

@@ -15,6 +15,8 @@
 #include "geoflight/sim/quadrotor_sim.hpp"
 #include "geoflight/sim/wind.hpp"
 
+#include "fixtures.hpp"
+
 using namespace geoflight;
 
 namespace {
@@ -283,9 +285,8 @@ TEST(AeroPlant, EveryModelOnIsTheirWrenchAtEveryStage) {
   const model::QuadrotorParams v = model::ardrone();
   sim::SimParams sp;
   sp.ground_enabled = false;
-  sim::AeroParams a;
-  a.rotor_drag_Ns_per_m_rad = 8.06428e-5;
-  a.body_drag_Ns2pm2 = Eigen::Vector3d(0.05, 0.05, 0.1);
+  sim::AeroParams a = test::every_aero_model();
+  a.ground_effect_rotor_radius_m = 0.0;  // not a wrench: GroundEffect.* checks it
   sim::WindParams w;
   w.mean_mps = Eigen::Vector3d(4.0, 1.0, 0.0);
   w.gust_count = 1;
@@ -317,10 +318,7 @@ TEST(AeroPlant, FloatPlantFollowsTheDoublePlant) {
   const model::QuadrotorParams v = model::ardrone();
   sim::SimParams sp;
   sp.ground_enabled = false;
-  sim::AeroParams a;
-  a.rotor_drag_Ns_per_m_rad = 8.06428e-5;
-  a.body_drag_Ns2pm2 = Eigen::Vector3d(0.05, 0.05, 0.1);
-  a.ground_effect_rotor_radius_m = 0.1;
+  const sim::AeroParams a = test::every_aero_model();
   sim::WindParams w;
   w.mean_mps = Eigen::Vector3d(4.0, 1.0, 0.0);
   w.dryden = moderate_at_10m();

@@ -25,6 +25,8 @@
 #include "geoflight/sim/quadrotor_sim.hpp"
 #include "geoflight/trajectory/min_jerk.hpp"
 
+#include "fixtures.hpp"
+
 namespace {
 std::atomic<long> g_allocations{0};
 }
@@ -261,10 +263,7 @@ TEST(NoAllocation, TheRemainingPerCycleCallsOfTheCoreDoNotTouchTheHeap) {
 TEST(NoAllocation, AerodynamicPlantStepsDoNotTouchTheHeap) {
   const model::QuadrotorParams v = model::ardrone();
   sim::QuadrotorSim plant(v, sim::SimParams{});
-  sim::AeroParams a;
-  a.rotor_drag_Ns_per_m_rad = 8.06428e-5;
-  a.body_drag_Ns2pm2 = Eigen::Vector3d(0.05, 0.05, 0.1);
-  a.ground_effect_rotor_radius_m = 0.1;
+  const sim::AeroParams a = test::every_aero_model();
   sim::WindParams w;
   w.mean_mps = Eigen::Vector3d(3.0, 1.0, 0.0);
   w.profile_reference_height_m = 6.096;
