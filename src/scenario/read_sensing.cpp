@@ -43,6 +43,15 @@ mapping::OccupancyMapParams read_map(const Section& m, mapping::OccupancyMapPara
   p.clear_range_m = m.number_or("clear_range_m", p.clear_range_m, 0, 1e4);
   p.clear_every_n_scans = m.integer_or("clear_every_n_scans", p.clear_every_n_scans, 0, 100000);
   p.ground_clearance_m = m.number_or("ground_clearance_m", p.ground_clearance_m, 0, 100);
+  // OctoMap's sensor model: a hit adds logit(prob_hit), a miss logit(prob_miss), each voxel is
+  // held within [clamp_min, clamp_max] and is occupied from occupancy_threshold on.
+  p.prob_hit = m.number_or("prob_hit", p.prob_hit, 0.501, 0.999);
+  p.prob_miss = m.number_or("prob_miss", p.prob_miss, 0.001, 0.499);
+  p.clamp_min = m.number_or("clamp_min", p.clamp_min, 0.001, 0.999);
+  p.clamp_max = m.number_or("clamp_max", p.clamp_max, 0.001, 0.999);
+  p.occupancy_threshold = m.number_or("occupancy_threshold", p.occupancy_threshold, 0.001, 0.999);
+  if (!(p.clamp_min < p.occupancy_threshold)) m.fail("clamp_min", "a probability below occupancy_threshold");
+  if (!(p.occupancy_threshold < p.clamp_max)) m.fail("clamp_max", "a probability above occupancy_threshold");
   return p;
 }
 

@@ -182,7 +182,8 @@ mission:
 lidar: {rate_hz: 40, beams_per_layer: 720, layers_deg: [0], range_min_m: 0.25, range_max_m: 30, resolution_m: 0.01,
         noise_sigma_m: 0.01, mount_position_m: [0, 0, 0.0455], upside_down: true}
 altimeter: {enabled: true, rate_hz: 25, half_cone_deg: 15, range_max_m: 3, noise_sigma_m: 0.01}
-map: {resolution_m: 0.1, insert_max_range_m: 30, clear_range_m: 6, clear_every_n_scans: 4, ground_clearance_m: 0.15}
+map: {resolution_m: 0.1, insert_max_range_m: 30, clear_range_m: 6, clear_every_n_scans: 4, ground_clearance_m: 0.15,
+      prob_hit: 0.7, prob_miss: 0.4, clamp_min: 0.1192, clamp_max: 0.971, occupancy_threshold: 0.75}
 obstacles:
   - {name: c, type: cylinder, center_m: [10, -7], radius_m: 0.5, height_m: 3}
 )";

@@ -114,6 +114,22 @@ TEST(OnlineFlights, TwentyPercentOfBeamsDroppedStillNoCollision) {
   EXPECT_NE(s.status, "collision");
 }
 
+// Stray returns: at OctoMap's default threshold one return makes a voxel occupied, and the
+// stray voxels a take-off leaves above and below the scan plane (which no later beam passes)
+// cage the city's vehicle near its first goal (fdb21fa, 1 % stray returns: no goal reached in
+// 150 s). A threshold
+// that takes two returns in a row keeps them out of the map and the city flies.
+TEST(OnlineFlights, ATwoReturnThresholdFliesTheCityThroughStrayReturns) {
+  const sim::Summary s = sim::run(scenario::load_scenario(data("city.yaml"),
+                                                          {"faults.lidar={dropout_fraction: 0.3, spurious_fraction: 0.03}",
+                                                           "map.occupancy_threshold=0.75"}))
+                             .summary;
+  EXPECT_EQ(s.status, "success") << s.status_detail;
+  EXPECT_EQ(s.goals_reached, 4);
+  EXPECT_EQ(s.collisions, 0);
+  EXPECT_GE(*s.min_clearance_m, 0.3);
+}
+
 TEST(OnlineFlights, BlindLidarOrEmptyWorldLeavesTheLoopFiniteAndTruthful) {
   // Every lidar beam dropped and no altimeter: an empty map; the vehicle flies the attractive
   // field alone. (The altimeter is a sensor of its own, which the lidar's faults do not blind.)
