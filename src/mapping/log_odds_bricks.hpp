@@ -33,14 +33,18 @@ constexpr std::uint64_t interleave3(std::uint64_t v) noexcept {
   return v;
 }
 
+/// The Morton code of (x, y, z), 16 bits each: x's bits at 3i, y's at 3i + 1, z's at 3i + 2.
+constexpr std::uint64_t morton3(std::uint64_t x, std::uint64_t y, std::uint64_t z) noexcept {
+  return interleave3(x) | (interleave3(y) << 1) | (interleave3(z) << 2);
+}
+
 /// A voxel's index in an 8x8x8 brick (x | y << 3 | z << 6) and its Morton place there, both ways.
 struct BrickMortonTables {
   std::uint16_t morton_of_voxel[512] = {};
   std::uint16_t voxel_of_morton[512] = {};
   constexpr BrickMortonTables() {
     for (unsigned c = 0; c < 512; ++c) {
-      const auto place =
-          static_cast<std::uint16_t>(interleave3(c & 7u) | (interleave3((c >> 3) & 7u) << 1) | (interleave3(c >> 6) << 2));
+      const auto place = static_cast<std::uint16_t>(morton3(c & 7u, (c >> 3) & 7u, c >> 6));
       morton_of_voxel[c] = place;
       voxel_of_morton[place] = static_cast<std::uint16_t>(c);
     }
@@ -202,8 +206,7 @@ class LogOddsBricks {
     bricks_.push_back(std::make_unique<Brick>());
     marks_.emplace_back();
     brick_coords_.push_back(k);
-    brick_morton_.push_back(interleave3(k & 0xFFFFu) | (interleave3((k >> 16) & 0xFFFFu) << 1) |
-                            (interleave3((k >> 32) & 0xFFFFu) << 2));
+    brick_morton_.push_back(morton3(k & 0xFFFFu, (k >> 16) & 0xFFFFu, (k >> 32) & 0xFFFFu));
     return static_cast<std::int64_t>(bricks_.size() - 1);
   }
   void grow() {

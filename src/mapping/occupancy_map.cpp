@@ -46,16 +46,7 @@ constexpr std::int64_t kCenterKey = 1 << 15;  // key of the voxel whose lower co
 // The voxel's position in a depth-first walk of the octree: at depth d the child index is
 // bit (15 - d) of x, y and z as bits 0, 1 and 2 (octomap's computeChildIdx), so sorting by
 // this code orders voxels as the tree nests them.
-std::uint64_t morton(const octomap::OcTreeKey& k) noexcept {
-  auto spread = [](std::uint64_t v) {  // bit i -> bit 3i, for 16 bits
-    v = (v | (v << 16)) & 0x0000FF0000FFull;
-    v = (v | (v << 8)) & 0x00F00F00F00Full;
-    v = (v | (v << 4)) & 0x0C30C30C30C3ull;
-    v = (v | (v << 2)) & 0x249249249249ull;
-    return v;
-  };
-  return spread(k[0]) | (spread(k[1]) << 1) | (spread(k[2]) << 2);
-}
+std::uint64_t morton(const octomap::OcTreeKey& k) noexcept { return detail::morton3(k[0], k[1], k[2]); }
 
 // The voxels a clearing ray crosses, the origin's included and the end point's excluded:
 // the 3D DDA of Amanatides and Woo in exactly octomap's arithmetic (OcTreeBaseImpl::
@@ -313,7 +304,6 @@ struct OccupancyMap::Impl {
     });
     if (!tree->getRoot()) tree->setNodeValue(changes.front().key, changes.front().log_odds, false);  // creates the root
     write_changes(*tree, tree->getRoot(), false, 0, changes.data(), changes.data() + changes.size());
-    changes.clear();
   }
   const octomap::OcTree& written_tree() noexcept {
     write_changes_to_tree();
@@ -429,7 +419,7 @@ NearestOccupied OccupancyMap::nearest_occupied(const Eigen::Vector3d& q, double 
   const double h = 0.5 * impl_->params.resolution_m;
   double r = search_radius_m;
   walk_occupied(impl_->written_tree(), q, r, [&](const Eigen::Vector3d& c) {
-    const Eigen::Vector3d on_cube = q.cwiseMax((c.array() - h).matrix()).cwiseMin((c.array() + h).matrix());
+    const Eigen::Vector3d on_cube = nearest_on_voxel(q, c, h);
     const double d = (on_cube - q).norm();
     if (d <= r && (!best.found || d < best.distance_m)) {
       best = NearestOccupied{true, d, on_cube, c};

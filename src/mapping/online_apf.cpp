@@ -168,7 +168,7 @@ OnlineRepulsion OnlineApfSource::query(const Eigen::Vector3d& q) const noexcept 
     const Eigen::Vector3d& c = centers_[k];
     if (c.z() > ground_z) continue;  // ground is never an obstacle
     // The voxel is the cube around its centre: distance and direction to its nearest point.
-    const Eigen::Vector3d on_cube = q.cwiseMax((c.array() - half).matrix()).cwiseMin((c.array() + half).matrix());
+    const Eigen::Vector3d on_cube = nearest_on_voxel(q, c, half);
     const Eigen::Vector3d d = q - on_cube;
     const double dist2 = d.squaredNorm();
     if (dist2 > reach2) continue;  // beyond eta_0 (or only in the walk's margin)
@@ -188,8 +188,7 @@ OnlineRepulsion OnlineApfSource::query(const Eigen::Vector3d& q) const noexcept 
     if (N(static_cast<Eigen::Index>(k)) < N(static_cast<Eigen::Index>(nearest))) nearest = k;
   const double best = N(static_cast<Eigen::Index>(nearest));
   const Eigen::Vector3d best_center = centers_[in_reach_[nearest]];
-  const Eigen::Vector3d best_point =
-      q.cwiseMax((best_center.array() - half).matrix()).cwiseMin((best_center.array() + half).matrix());
+  const Eigen::Vector3d best_point = nearest_on_voxel(q, best_center, half);
 
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double sum_norm = 0.0, max_norm = 0.0;

@@ -162,20 +162,25 @@ static void BM_ControllerStep(benchmark::State& state) {
 }
 BENCHMARK(BM_ControllerStep);
 
-static void BM_Rk4Step(benchmark::State& state) {
-  Fixture f;
+// Plant steps at a fixed rotor command, restarted should the vehicle climb 1 km.
+static void rk4_steps(benchmark::State& state, sim::QuadrotorSim& plant) {
   const model::RotorVector cmd(655.0, 662.0, 658.0, 661.0);
   for (auto _ : state) {
-    f.plant.step(cmd);
-    benchmark::DoNotOptimize(f.plant.state());
-    if (f.plant.state().p.z() < -1e3) f.plant.reset(state::RigidBodyState{});
+    plant.step(cmd);
+    benchmark::DoNotOptimize(plant.state());
+    if (plant.state().p.z() < -1e3) plant.reset(state::RigidBodyState{});
   }
+}
+
+static void BM_Rk4Step(benchmark::State& state) {
+  Fixture f;
+  rk4_steps(state, f.plant);
 }
 BENCHMARK(BM_Rk4Step);
 
 // The same step with every aerodynamic model on (docs/aerodynamics.md): rotor drag, body
 // drag, ground effect, a mean wind with its height profile, a gust and Dryden turbulence
-// sampled every step. Issue 21 holds it within 1.5x of BM_Rk4Step.
+// (sampled at wind.update_rate_hz, 100 Hz). Issue 21 holds it within 1.5x of BM_Rk4Step.
 static void BM_Rk4StepAerodynamics(benchmark::State& state) {
   Fixture f;
   const sim::AeroParams a = test::every_aero_model();
@@ -186,12 +191,7 @@ static void BM_Rk4StepAerodynamics(benchmark::State& state) {
   w.gusts[0] = {0.0, 1e9, Eigen::Vector3d(2.0, 1.0, 0.0)};  // active at every stage
   w.dryden.enabled = true;
   if (f.plant.set_aerodynamics(a, w)) state.SkipWithError("aerodynamics refused");
-  const model::RotorVector cmd(655.0, 662.0, 658.0, 661.0);
-  for (auto _ : state) {
-    f.plant.step(cmd);
-    benchmark::DoNotOptimize(f.plant.state());
-    if (f.plant.state().p.z() < -1e3) f.plant.reset(state::RigidBodyState{});
-  }
+  rk4_steps(state, f.plant);
 }
 BENCHMARK(BM_Rk4StepAerodynamics);
 

@@ -56,6 +56,12 @@ struct OccupancyMapParams {
   double occupancy_threshold = 0.5;
 };
 
+/// The point of the voxel cube centred at c (half its side half_m) nearest to q: q itself
+/// when q is inside.
+inline Eigen::Vector3d nearest_on_voxel(const Eigen::Vector3d& q, const Eigen::Vector3d& c, double half_m) noexcept {
+  return q.cwiseMax((c.array() - half_m).matrix()).cwiseMin((c.array() + half_m).matrix());
+}
+
 /// Nearest occupied voxel, voxels taken as solid cubes of side resolution_m.
 struct NearestOccupied {
   bool found = false;             ///< false: nothing within the search radius

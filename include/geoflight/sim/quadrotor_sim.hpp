@@ -147,7 +147,7 @@ class QuadrotorSimT {
     AeroReadout r;
     if (!aero_on_) return r;
     const AeroTermsT<S> a = aero_.terms(x_.p, x_.v, x_.R, x_.omega, x_.rotor_speed_radps);
-    const Vector4 w = wrench_applied_ ? wrench_ : Vector4(A_eff_ * x_.rotor_speed_radps.cwiseAbs2());
+    const Vector4 w = applied_wrench(x_);
     const S extra = a.thrust_ratio - S(1);
     r.wind_mps = a.wind_mps;
     r.force_N = a.drag_force_N - extra * w(3) * x_.R.col(2);
@@ -262,8 +262,7 @@ class QuadrotorSimT {
   template <class Disturbance>
   Derivative derivative(S t, const State& x, const Disturbance& disturbance) const noexcept {
     const ExternalWrench ext = disturbance(t, x);
-    // [tau; u_T], eq. (4), with each rotor's thrust and drag scaled by its effectiveness.
-    Vector4 w = wrench_applied_ ? wrench_ : Vector4(A_eff_ * x.rotor_speed_radps.cwiseAbs2());
+    Vector4 w = applied_wrench(x);
     Vector3 f(ext.f_e_N.x(), ext.f_e_N.y(), ext.f_e_N.z() + mass_kg_ * gravity_mps2_);
     Vector3 tau_ext = ext.tau_e_Nm;
     if (aero_on_) {
@@ -289,6 +288,12 @@ class QuadrotorSimT {
     const RotorVector e = cmd_ - x.rotor_speed_radps;
     d.rotor = (e.array() > S(0)).select(rate_up_, rate_down_).cwiseProduct(e);
     return d;
+  }
+
+  /// [tau; u_T] at state x: eq. (4), with each rotor's thrust and drag scaled by its
+  /// effectiveness, or the wrench of step_wrench.
+  Vector4 applied_wrench(const State& x) const noexcept {
+    return wrench_applied_ ? wrench_ : Vector4(A_eff_ * x.rotor_speed_radps.cwiseAbs2());
   }
 
   void apply_ground() noexcept {
