@@ -34,13 +34,27 @@ TEST(AllocationMatrix, ArDroneIsEquation29InTheFrdFrame) {
   EXPECT_NEAR(std::abs(A(0, 0)), 0.09 * 8.54858e-6 * std::sqrt(0.5), 1e-20);
 }
 
-class AllocatorTest : public ::testing::TestWithParam<bool> {};
+// The ArDrone (X), the plus layout, and an X whose rotors differ (limits and thrust
+// coefficients): the allocator's limited path has a shortcut for identical rotors, and this
+// vehicle takes its general pair-by-pair path.
+enum class Layout { kX, kPlus, kUnequalRotors };
+QuadrotorParams vehicle(Layout layout) {
+  if (layout == Layout::kPlus) return plus_layout();
+  QuadrotorParams p = ardrone();
+  if (layout == Layout::kUnequalRotors) {
+    p.rotors[1].speed_max_radps = 760.0;
+    p.rotors[2].speed_min_radps = 120.0;
+    p.rotors[3].c_T *= 1.05;
+  }
+  return p;
+}
+class AllocatorTest : public ::testing::TestWithParam<Layout> {};
 
 TEST_P(AllocatorTest, FeasibleWrenchRoundTripsExactly) {
-  const QuadrotorParams p = GetParam() ? ardrone() : plus_layout();
+  const QuadrotorParams p = vehicle(GetParam());
   const Allocator alloc(p);
   std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> w(150.0, 800.0);
+  std::uniform_real_distribution<double> w(150.0, 750.0);  // inside every rotor's range
   for (int i = 0; i < 1000; ++i) {
     RotorVector speeds;
     for (int k = 0; k < 4; ++k) speeds(k) = w(rng);
@@ -55,9 +69,10 @@ TEST_P(AllocatorTest, FeasibleWrenchRoundTripsExactly) {
 }
 
 TEST_P(AllocatorTest, InfeasibleDemandsKeepRollPitchAndThrustBeforeYaw) {
-  const QuadrotorParams p = GetParam() ? ardrone() : plus_layout();
+  const QuadrotorParams p = vehicle(GetParam());
   const Allocator alloc(p);
-  const double w_max = p.rotors[0].speed_max_radps;
+  RotorVector w_min, w_max;
+  for (int k = 0; k < 4; ++k) w_min(k) = p.rotors[k].speed_min_radps, w_max(k) = p.rotors[k].speed_max_radps;
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> thrust(0.0, 40.0), tau_rp(-1.0, 1.0), tau_y(-0.3, 0.3);
   int yaw_only_cut = 0, thrust_cut = 0, rp_cut = 0;
@@ -65,7 +80,8 @@ TEST_P(AllocatorTest, InfeasibleDemandsKeepRollPitchAndThrustBeforeYaw) {
     const Wrench d{thrust(rng), Eigen::Vector3d(tau_rp(rng), tau_rp(rng), tau_y(rng))};
     const AllocationResult r = alloc.allocate(d);
     // Speeds always within limits.
-    EXPECT_TRUE((r.speed_radps.array() >= 0.0).all() && (r.speed_radps.array() <= w_max * (1 + 1e-12)).all());
+    EXPECT_TRUE((r.speed_radps.array() >= w_min.array() * (1 - 1e-12)).all() &&
+                (r.speed_radps.array() <= w_max.array() * (1 + 1e-12)).all());
     // The reported residual is what was really lost.
     const Wrench got = alloc.wrench_from_speeds(r.speed_radps);
     EXPECT_NEAR(r.unallocated.u_T_N, d.u_T_N - got.u_T_N, 1e-9);
@@ -106,7 +122,7 @@ TEST_P(AllocatorTest, InfeasibleDemandsKeepRollPitchAndThrustBeforeYaw) {
 }
 
 TEST_P(AllocatorTest, NonFiniteDemandGivesFiniteSpeeds) {
-  const Allocator alloc(GetParam() ? ardrone() : plus_layout());
+  const Allocator alloc(vehicle(GetParam()));
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   for (const Wrench& d : {Wrench{nan, {0, 0, 0}}, Wrench{inf, {nan, 1, -inf}}, Wrench{-inf, {inf, inf, inf}}}) {
     const AllocationResult r = alloc.allocate(d);
@@ -126,7 +142,7 @@ TEST_P(AllocatorTest, NonFiniteDemandGivesFiniteSpeeds) {
 }
 
 TEST_P(AllocatorTest, OneNonFiniteComponentIsDroppedAndTheRestAllocatedExactly) {
-  const QuadrotorParams p = GetParam() ? ardrone() : plus_layout();
+  const QuadrotorParams p = vehicle(GetParam());
   const Allocator alloc(p);
   const Wrench hover = alloc.wrench_from_speeds(RotorVector(600.0, 610.0, 620.0, 630.0));
   for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
@@ -149,15 +165,15 @@ TEST_P(AllocatorTest, OneNonFiniteComponentIsDroppedAndTheRestAllocatedExactly) 
 }
 
 TEST_P(AllocatorTest, RotorsAtTheirLimitsAreMarked) {
-  const QuadrotorParams p = GetParam() ? ardrone() : plus_layout();
+  const QuadrotorParams p = vehicle(GetParam());
   const Allocator alloc(p);
-  const double lo = p.rotors[0].speed_min_radps, hi = p.rotors[0].speed_max_radps;
+  const double hi = p.rotors[0].speed_max_radps;
   for (unsigned mask = 0; mask < 16; ++mask) {
     RotorVector speeds(500.0, 520.0, 540.0, 560.0);
     unsigned expected = 0;
     for (int i = 0; i < 4; ++i) {
       if (mask & (1u << i)) {
-        speeds(i) = (i % 2 == 0) ? lo : hi;
+        speeds(i) = (i % 2 == 0) ? p.rotors[i].speed_min_radps : p.rotors[i].speed_max_radps;
         expected |= 1u << i;
       }
     }
@@ -167,7 +183,34 @@ TEST_P(AllocatorTest, RotorsAtTheirLimitsAreMarked) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Layouts, AllocatorTest, ::testing::Values(true, false));
+INSTANTIATE_TEST_SUITE_P(Layouts, AllocatorTest,
+                         ::testing::Values(Layout::kX, Layout::kPlus, Layout::kUnequalRotors));
+
+// The shortcut for identical rotors (the widest pair bounds the roll/pitch fraction) against
+// the general pair-by-pair bound: the same vehicle with one rotor's top speed a part in 1e12
+// higher takes the general path, and every infeasible demand comes out the same.
+TEST(Allocator, IdenticalRotorsShortcutMatchesThePairBounds) {
+  for (const QuadrotorParams& same : {ardrone(), plus_layout()}) {
+    QuadrotorParams nudged = same;
+    nudged.rotors[2].speed_max_radps *= 1.0 + 1e-12;
+    const Allocator fast(same), general(nudged);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> thrust(-5.0, 45.0), tau_rp(-1.5, 1.5), tau_y(-0.4, 0.4);
+    int limited = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const Wrench d{thrust(rng), Eigen::Vector3d(tau_rp(rng), tau_rp(rng), tau_y(rng))};
+      const AllocationResult a = fast.allocate(d), b = general.allocate(d);
+      limited += a.roll_pitch_limited;
+      // In w^2, where the allocation works (near a stopped rotor the square root magnifies).
+      const double w2_max = same.rotors[0].speed_max_radps * same.rotors[0].speed_max_radps;
+      EXPECT_LT((a.speed_radps.cwiseAbs2() - b.speed_radps.cwiseAbs2()).cwiseAbs().maxCoeff(), 1e-9 * w2_max) << i;
+      EXPECT_EQ(a.roll_pitch_limited, b.roll_pitch_limited) << i;
+      EXPECT_EQ(a.thrust_limited, b.thrust_limited) << i;
+      EXPECT_EQ(a.yaw_limited, b.yaw_limited) << i;
+    }
+    EXPECT_GT(limited, 2000);  // the shortcut was taken, and often
+  }
+}
 
 TEST(Vehicle, ValidationRejectsBadParameters) {
   QuadrotorParams p = ardrone();

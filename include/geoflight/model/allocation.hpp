@@ -98,6 +98,7 @@ class AllocatorT {
       u_lo_rotor_(i) = static_cast<S>(double(w2_min_(i)) / c);
       u_hi_rotor_(i) = static_cast<S>(double(w2_max_(i)) / c);
     }
+    uniform_ = (u_lo_rotor_.array() == u_lo_rotor_(0)).all() && (u_hi_rotor_.array() == u_hi_rotor_(0)).all();
     // Thrust range reachable with zero torque: every rotor's w^2 = u_T * per_newton_ in range.
     thrust_min_N_ = S(0);
     thrust_max_N_ = std::numeric_limits<S>::infinity();
@@ -140,43 +141,49 @@ class AllocatorT {
  private:
   /// The rest of allocate(): a non-finite or an infeasible demand. Out of line, so that the
   /// common path above is not compiled around this one's registers and spills (-11 ns a step).
+  /// allocate() found the demand out of range; a finite one is not mapped again.
   [[gnu::noinline]] Result allocate_limited(const Wrench& demand) const noexcept {
     Result out;
-    Vector4 u_tau(demand.u_T_N, demand.tau_Nm.x(), demand.tau_Nm.y(), demand.tau_Nm.z());
-    if (!math::all_finite(u_tau)) out.demand_nonfinite = replace_nonfinite(u_tau);  // (or an overflowing sum)
-    const Wrench d{u_tau(0), u_tau.template tail<3>()};
-    RotorVector w2 = inverse_ * u_tau;
-    const RotorVector room = headroom(w2, w2_ok_lo_, w2_ok_hi_);
-    if (all_nonnegative(room)) {  // feasible once the non-finite part is dropped
-      out.speed_radps = w2.cwiseMax(w2_min_).cwiseMin(w2_max_).cwiseSqrt();
-      out.achieved = d;
-      mark_saturated(room, out);
-      return out;
+    // The demand as four scalars in registers: a vector of them on the stack, read back as
+    // packets, stalls on the store buffer (a tenth of this function's time).
+    S u_T = demand.u_T_N, tau_x = demand.tau_Nm.x(), tau_y = demand.tau_Nm.y(), tau_z = demand.tau_Nm.z();
+    if (!std::isfinite(((u_T + tau_x) + (tau_y + tau_z)))) {  // (or an overflowing sum)
+      Vector4 u_tau(u_T, tau_x, tau_y, tau_z);
+      out.demand_nonfinite = replace_nonfinite(u_tau);
+      u_T = u_tau(0), tau_x = u_tau(1), tau_y = u_tau(2), tau_z = u_tau(3);
+      const RotorVector w2 = inverse_ * u_tau;
+      const RotorVector room = headroom(w2, w2_ok_lo_, w2_ok_hi_);
+      if (all_nonnegative(room)) {  // feasible once the non-finite part is dropped
+        out.speed_radps = w2.cwiseMax(w2_min_).cwiseMin(w2_max_).cwiseSqrt();
+        out.achieved = Wrench{u_T, Eigen::Matrix<S, 3, 1>(tau_x, tau_y, tau_z)};
+        mark_saturated(room, out);
+        return out;
+      }
     }
-    const RotorVector d_rp = inverse_.col(1) * d.tau_Nm.x() + inverse_.col(2) * d.tau_Nm.y();
-    const RotorVector d_y = inverse_.col(3) * d.tau_Nm.z();
+    const RotorVector d_rp = inverse_.col(1) * tau_x + inverse_.col(2) * tau_y;
+    const RotorVector d_y = inverse_.col(3) * tau_z;
     // 1. Roll/pitch: the largest fraction s for which some total thrust keeps every rotor in range.
     S u_lo = S(0), u_hi = S(0);
     const S s = roll_pitch_fraction(d_rp, u_lo, u_hi);
     // 2. Thrust: the feasible value nearest the demand.
-    const S u = std::clamp(d.u_T_N, u_lo, u_hi);
+    const S u = std::clamp(u_T, u_lo, u_hi);
     // 3. Yaw: what authority is left.
     const RotorVector x = u * per_newton_ + s * d_rp;
     const S y = feasible_fraction(x, d_y);
-    out.roll_pitch_limited = s < S(1) && (d.tau_Nm.x() != S(0) || d.tau_Nm.y() != S(0));
-    out.thrust_limited = u != d.u_T_N;
-    out.yaw_limited = y < S(1) && d.tau_Nm.z() != S(0);
-    w2 = x + y * d_y;
+    out.roll_pitch_limited = s < S(1) && (tau_x != S(0) || tau_y != S(0));
+    out.thrust_limited = u != u_T;
+    out.yaw_limited = y < S(1) && tau_z != S(0);
+    RotorVector w2 = x + y * d_y;
     if (!w2.allFinite()) {  // overflow from an absurd demand: thrust alone
-      w2 = std::clamp(d.u_T_N, thrust_min_N_, thrust_max_N_) * per_newton_;
+      w2 = std::clamp(u_T, thrust_min_N_, thrust_max_N_) * per_newton_;
       out.roll_pitch_limited = out.yaw_limited = true;
     }
     w2 = w2.cwiseMax(w2_min_).cwiseMin(w2_max_);  // round-off only
     out.speed_radps = w2.cwiseSqrt();
     mark_saturated(headroom(w2, w2_ok_lo_, w2_ok_hi_), out);
     out.achieved = wrench_from_speeds(out.speed_radps);
-    out.unallocated.u_T_N = d.u_T_N - out.achieved.u_T_N;
-    out.unallocated.tau_Nm = d.tau_Nm - out.achieved.tau_Nm;
+    out.unallocated.u_T_N = u_T - out.achieved.u_T_N;
+    out.unallocated.tau_Nm = Eigen::Matrix<S, 3, 1>(tau_x, tau_y, tau_z) - out.achieved.tau_Nm;
     return out;
   }
 
@@ -219,6 +226,17 @@ class AllocatorT {
   /// s by (hi_j - lo_i) / (q_j - q_i) when q_j > q_i.
   S roll_pitch_fraction(const RotorVector& d, S& u_lo, S& u_hi) const noexcept {
     const RotorVector q = d.cwiseProduct(inv_per_newton_);
+    if (uniform_) {
+      // Every rotor has the same thrust bounds L, H: the pair bound (H - L) / (q_j - q_i) is
+      // least for the widest pair, and the sums below are extreme at q's extremes.
+      const S q_min = q.minCoeff(), q_max = q.maxCoeff();
+      const S b = u_hi_rotor_(0) - u_lo_rotor_(0), a = q_max - q_min;
+      const S s_ = b < a ? b / a : S(1);  // b < a: the bound of Fraction, whose first is 1 / 1
+      u_lo = u_lo_rotor_(0) - s_ * q_min;
+      u_hi = u_hi_rotor_(0) - s_ * q_max;
+      if (u_lo > u_hi) u_lo = u_hi = S(0.5) * (u_lo + u_hi);
+      return s_;
+    }
     Fraction s;
     for (int i = 0; i < kRotors; ++i) {
       for (int j = 0; j < kRotors; ++j) s.bound(u_hi_rotor_(j) - u_lo_rotor_(i), q(j) - q(i));
@@ -236,11 +254,11 @@ class AllocatorT {
 
   /// Largest s in [0, 1] with w2_min <= x + s d <= w2_max for every rotor (x is feasible).
   S feasible_fraction(const RotorVector& x, const RotorVector& d) const noexcept {
+    // Each rotor's bound as a select, not a branch: the signs of d follow the yaw demand and
+    // the rotor, and mispredicted they cost more than the arithmetic.
+    const RotorVector b = (d.array() > S(0)).select(w2_max_ - x, x - w2_min_), a = d.cwiseAbs();
     Fraction s;
-    for (int i = 0; i < kRotors; ++i) {
-      if (d(i) > S(0)) s.bound(w2_max_(i) - x(i), d(i));
-      else if (d(i) < S(0)) s.bound(x(i) - w2_min_(i), -d(i));
-    }
+    for (int i = 0; i < kRotors; ++i) s.bound(b(i), a(i));
     return std::max(s.value(), S(0));
   }
 
@@ -250,7 +268,10 @@ class AllocatorT {
     S num = S(1), den = S(1);
     void bound(S b, S a) noexcept {
       // b / a < num / den; false for a NaN, as min() with a NaN quotient was.
-      if (a > S(0) && b * den < num * a) num = b, den = a;
+      // As selects: which bound binds is data-dependent, so a branch here mispredicts.
+      const bool take = (a > S(0)) & (b * den < num * a);
+      num = take ? b : num;
+      den = take ? a : den;
     }
     S value() const noexcept { return num / den; }
   };
@@ -262,6 +283,7 @@ class AllocatorT {
   RotorVector u_lo_rotor_, u_hi_rotor_;  ///< w2_min / per_newton_, w2_max / per_newton_: N of total thrust
   RotorVector w2_ok_lo_, w2_ok_hi_;    ///< feasible within these, allowing for round-off
   RotorVector at_limit_;               ///< headroom at or below this: the rotor is at its limit
+  bool uniform_ = false;               ///< every rotor has the same u_lo_rotor_ and u_hi_rotor_
   S thrust_min_N_ = S(0), thrust_max_N_ = S(0);
 };
 
