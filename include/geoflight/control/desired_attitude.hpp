@@ -53,8 +53,12 @@ constexpr S kSingularHeading = S(1e-6);
 /// (b3 = F_d / |F_d|, b2 = C / |C|, b1 = B / (|C| |F_d|) since C is orthogonal to F_d): every
 /// product with them runs while the square roots and divisions are in flight, and the norms
 /// scale the results last. x_c and y_c enter only through the given products with them.
+/// Always inlined, as desired_attitude() is into the controller: F_d and C then stay in
+/// registers. Called out of line, it read them back as 16-byte packets across the scalar
+/// stores that had just written them, and waited for the store buffer (ring step -9 ns).
 template <class S>
-DesiredAttitudeT<S> from_unnormalised(const Eigen::Matrix<S, 3, 1>& F, S F2, const Eigen::Matrix<S, 3, 1>& C, S C2,
+[[gnu::always_inline]] inline DesiredAttitudeT<S> from_unnormalised(
+                                      const Eigen::Matrix<S, 3, 1>& F, S F2, const Eigen::Matrix<S, 3, 1>& C, S C2,
                                       S F_xc, S F_yc, S C_yc, const Eigen::Matrix<S, 3, 1>& y_c,
                                       const Eigen::Matrix<S, 3, 1>& dF, const Eigen::Matrix<S, 3, 1>& ddF, S dpsi,
                                       S ddpsi) noexcept {
@@ -116,7 +120,8 @@ template <class S>
 }  // namespace detail
 
 template <class S>
-DesiredAttitudeT<S> desired_attitude(const Eigen::Matrix<S, 3, 1>& F, const Eigen::Matrix<S, 3, 1>& dF,
+[[gnu::always_inline]] inline DesiredAttitudeT<S> desired_attitude(
+                                     const Eigen::Matrix<S, 3, 1>& F, const Eigen::Matrix<S, 3, 1>& dF,
                                      const Eigen::Matrix<S, 3, 1>& ddF, const HeadingT<S>& heading,
                                      const Eigen::Matrix<S, 3, 1>& fallback_heading) noexcept {
   using Vector3 = Eigen::Matrix<S, 3, 1>;

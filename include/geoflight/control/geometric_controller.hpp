@@ -392,7 +392,10 @@ class GeometricControllerT {
   /// The inner loop's target: R_d with its rates (R_d frame), and the rates in the world
   /// frame, which is how the inner loop reads them.
   void set_attitude_target(const Matrix3& R_d, const Vector3& omega_d, const Vector3& omega_dot_d) noexcept {
-    last_.R_d = R_d;
+    // Column by column, as desired_attitude() wrote R_d and as the inner loop reads it: a
+    // whole-matrix copy moves 16-byte packets that straddle the 24-byte columns, and each such
+    // load of a just-stored column waits for the store buffer (store-to-load forwarding fails).
+    for (int k = 0; k < 3; ++k) last_.R_d.col(k) = R_d.col(k);
     last_.omega_d = omega_d;
     last_.omega_dot_d = omega_dot_d;
     omega_d_world_ = R_d * omega_d;
