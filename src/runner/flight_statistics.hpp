@@ -45,7 +45,8 @@ class FlightStatistics {
   /// attitude error from R_d and the new R.
   void add_tracking(double e_p2, const Eigen::Matrix3d& R_d, const Eigen::Matrix3d& R) noexcept {
     err_sq_sum_ += e_p2;
-    tail_[static_cast<std::size_t>(err_samples_ % static_cast<long long>(tail_.size()))] = e_p2;
+    tail_[tail_next_] = e_p2;
+    if (++tail_next_ == tail_.size()) tail_next_ = 0;  // (not a % a step: a 64-bit division)
     ++err_samples_;
     max_err_sq_ = std::max(max_err_sq_, e_p2);
     min_attitude_cos_ = std::min(min_attitude_cos_, 0.5 * (R_d.cwiseProduct(R).sum() - 1.0));  // tr(R_d^T R)
@@ -76,7 +77,8 @@ class FlightStatistics {
     return control_cycles_ ? static_cast<double>(cycles) / control_cycles_ : 0.0;
   }
 
-  std::vector<double> tail_;  ///< e_p2 of the last 2 s, a ring indexed by sample count
+  std::vector<double> tail_;  ///< e_p2 of the last 2 s, a ring: sample i at i % size
+  std::size_t tail_next_ = 0;  ///< err_samples_ % tail_.size()
   double dt_ref_s_;
   double err_sq_sum_ = 0.0, max_err_sq_ = 0.0;
   long long err_samples_ = 0;
