@@ -152,10 +152,15 @@ inline char* format_number(char* p, double v) noexcept {
   char digits[32];
   std::memset(digits, '0', sizeof digits);
   const auto hi = static_cast<std::uint32_t>(m / 100000);
+  const auto lo = static_cast<std::uint32_t>(m - std::uint64_t{hi} * 100000);
   detail::write5(digits, hi);
-  detail::write5(digits + 5, static_cast<std::uint32_t>(m - std::uint64_t{hi} * 100000));
-  int nd = kDigits;
-  while (nd > 1 && digits[nd - 1] == '0') --nd;
+  detail::write5(digits + 5, lo);
+  // Significant digits: 10 less the trailing zeros, from divisibility tests on the halves
+  // (hi >= 10000 is never 0) rather than a loop whose exit is mispredicted (-9 % a number).
+  const auto zeros4 = [](std::uint32_t n) {
+    return int(n % 10 == 0) + int(n % 100 == 0) + int(n % 1000 == 0) + int(n % 10000 == 0);
+  };
+  const int nd = kDigits - (lo ? zeros4(lo) : 5 + zeros4(hi));
   if (e >= -4 && e < kDigits) {
     if (e < 0) {
       std::memcpy(p, "0.000000", 8);  // "0." and -e-1 zeros
