@@ -112,6 +112,15 @@ class AllocatorT {
 
   /// Wrench -> rotor speeds. Exact when feasible; otherwise thrust, then roll/pitch, then yaw.
   Result allocate(const Wrench& demand) const noexcept {
+    Result out;
+    allocate(demand, out);
+    return out;
+  }
+  /// The same into `out` (every field), which `demand` must not be part of. A loop that keeps
+  /// its command in a member fills it this way: assigning the returned Result copied it with
+  /// packet loads across the scalar stores that had just written it, each waiting for the
+  /// store buffer (a third of the runner's own time a step).
+  void allocate(const Wrench& demand, Result& out) const noexcept {
     // The demand in the Wrench's own order [u_T; tau], so that it is read as the four numbers
     // the controller has just stored (a packet load across them cannot be store-forwarded).
     const Vector4 u_tau(demand.u_T_N, demand.tau_Nm.x(), demand.tau_Nm.y(), demand.tau_Nm.z());
@@ -121,11 +130,15 @@ class AllocatorT {
     const RotorVector room = headroom(w2, w2_ok_lo_, w2_ok_hi_);
     if (all_nonnegative(room)) {
       // Exact, nothing lost: the common case, with no forward map.
-      Result out{w2.cwiseMax(w2_min_).cwiseMin(w2_max_).cwiseSqrt(), demand, Wrench{}, 0};
+      out.speed_radps = w2.cwiseMax(w2_min_).cwiseMin(w2_max_).cwiseSqrt();
+      out.achieved = demand;
+      out.unallocated = Wrench{};
+      out.saturated_rotors = 0;
+      out.thrust_limited = out.roll_pitch_limited = out.yaw_limited = out.demand_nonfinite = false;
       if (!all_above(room, at_limit_)) mark_saturated(room, out);
-      return out;
+      return;
     }
-    return allocate_limited(demand);
+    allocate_limited(demand, out);
   }
 
   /// Eq. (4) forward: rotor speeds -> wrench.
@@ -142,11 +155,12 @@ class AllocatorT {
   /// The rest of allocate(): a non-finite or an infeasible demand. Out of line, so that the
   /// common path above is not compiled around this one's registers and spills (-11 ns a step).
   /// allocate() found the demand out of range; a finite one is not mapped again.
-  [[gnu::noinline]] Result allocate_limited(const Wrench& demand) const noexcept {
-    Result out;
+  [[gnu::noinline]] void allocate_limited(const Wrench& demand, Result& out) const noexcept {
     // The demand as four scalars in registers: a vector of them on the stack, read back as
     // packets, stalls on the store buffer (a tenth of this function's time).
     S u_T = demand.u_T_N, tau_x = demand.tau_Nm.x(), tau_y = demand.tau_Nm.y(), tau_z = demand.tau_Nm.z();
+    out.unallocated = Wrench{};
+    out.demand_nonfinite = false;
     if (!std::isfinite(((u_T + tau_x) + (tau_y + tau_z)))) {  // (or an overflowing sum)
       Vector4 u_tau(u_T, tau_x, tau_y, tau_z);
       out.demand_nonfinite = replace_nonfinite(u_tau);
@@ -156,8 +170,9 @@ class AllocatorT {
       if (all_nonnegative(room)) {  // feasible once the non-finite part is dropped
         out.speed_radps = w2.cwiseMax(w2_min_).cwiseMin(w2_max_).cwiseSqrt();
         out.achieved = Wrench{u_T, Eigen::Matrix<S, 3, 1>(tau_x, tau_y, tau_z)};
+        out.thrust_limited = out.roll_pitch_limited = out.yaw_limited = false;
         mark_saturated(room, out);
-        return out;
+        return;
       }
     }
     const RotorVector d_rp = inverse_.col(1) * tau_x + inverse_.col(2) * tau_y;
@@ -184,7 +199,6 @@ class AllocatorT {
     out.achieved = wrench_from_speeds(out.speed_radps);
     out.unallocated.u_T_N = u_T - out.achieved.u_T_N;
     out.unallocated.tau_Nm = Eigen::Matrix<S, 3, 1>(tau_x, tau_y, tau_z) - out.achieved.tau_Nm;
-    return out;
   }
 
   /// Rotor i is at a limit when its headroom inside the feasible range is at most at_limit_.
