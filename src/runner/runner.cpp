@@ -71,9 +71,10 @@ class ClosedLoop {
 
  private:
   ExitStatus step(long long k);
-  void control_cycle(const state::RigidBodyState& x);
-  const control::ControllerOutputT<S>& controller_update(const state::RigidBodyState& x_measured);
-  void log_row(double t_next);
+  void control_cycle(const state::RigidBodyState& x, const state::FlatReference& ref);
+  const control::ControllerOutputT<S>& controller_update(const state::RigidBodyState& x_measured,
+                                                         const state::FlatReference& ref);
+  void log_row(double t_next, const state::FlatReference& ref);
 
   static constexpr bool kDouble = std::is_same_v<S, double>;
   /// v in double: itself for the double loop (no copy), else a cast.
@@ -104,7 +105,7 @@ class ClosedLoop {
   FlightMonitor monitor_;
   FaultInjection faults_;
   StepPhase planner_phase_, inner_phase_, outer_phase_, log_phase_, progress_phase_;
-  state::FlatReference ref_;
+  Eigen::Vector3d a_prev_ = Eigen::Vector3d::Zero();  ///< the last step's reference acceleration
   model::AllocationResultT<S> cmd_;
   // The float loop's copies (unused by the double loop).
   state::RigidBodyStateT<S> x_onboard_;
@@ -129,7 +130,7 @@ ClosedLoop<S>::ClosedLoop(const scenario::Scenario& sc, const RunOptions& option
       estimation_(sc.estimator.enabled ? std::make_optional<OnboardEstimation<S>>(sc, dt_ * inner_every_) : std::nullopt),
       log_(result.log, sc.estimator.enabled, sc.mission.kind != scenario::MissionKind::kWaypoints,
            sc.wind.enabled() || sc.aerodynamics.enabled(),
-           static_cast<std::size_t>(n_steps_ / steps_per(sc.log_rate_hz, dt_) + 2)),
+           static_cast<std::size_t>(n_steps_ / steps_per(sc.log_rate_hz, dt_) + 2), options.log_thread),
       stats_(n_steps_, dt_, mission_.dynamic() && !envelope_ ? mission_.planner_every() * dt_ : dt_),
       monitor_(sc, world_),
       faults_(sc),
@@ -158,6 +159,7 @@ FlightEnd ClosedLoop<S>::fly() {
     planner_phase_.advance(), inner_phase_.advance(), outer_phase_.advance(), log_phase_.advance();
     progress_phase_.advance();
   }
+  log_.finish();  // the whole log in result.log before the flight counts as flown
   FlightEnd end;
   end.steps = k;
   end.sim_time_s = k * dt_;
@@ -177,13 +179,15 @@ ExitStatus ClosedLoop<S>::step(long long k) {
   const state::RigidBodyState& x = faults_.state_noise.measure(truth);  // what the sensors tell the controller
 
   // 1. Reference, and the online mission's scans (cast from the true pose).
-  const Eigen::Vector3d a_prev = ref_.a;
-  ref_ = mission_.reference(t, planner_phase_, x.p);
-  stats_.add_reference(k, ref_, a_prev);
+  // A local, constructed where the mission returns it: assigned to a member, it was copied
+  // with packet loads across the stores that had just written it (store-forwarding stalls).
+  const state::FlatReference ref = mission_.reference(t, planner_phase_, x.p);
+  stats_.add_reference(k, ref, a_prev_);
+  a_prev_ = ref.a;
   if (OnlineSensing* sensing = mission_.sensing()) sensing->sense(t, truth, faults_.lidar, result_);
 
   // 2. Controller and allocation at their rates.
-  if (inner_phase_.first()) control_cycle(x);
+  if (inner_phase_.first()) control_cycle(x, ref);
 
   // 3. Plant.
   const Eigen::Vector3d p_before = truth.p;
@@ -206,25 +210,25 @@ ExitStatus ClosedLoop<S>::step(long long k) {
   const ExitStatus status = monitor_.in_flight(xn);
   if (status != ExitStatus::kFlying) return status;
   if (monitor_.track_goal(xn.p, t + dt_)) mission_.set_goal(monitor_.current_goal());
-  stats_.add_tracking((p_before - ref_.p).squaredNorm(), in_double(ctrl_.output().R_d), xn.R);
+  stats_.add_tracking((p_before - ref.p).squaredNorm(), in_double(ctrl_.output().R_d), xn.R);
 
   // 6. Log, then the end of the mission (after the log, so that a flight that stops early
   // logs what the whole-duration flight logs up to there).
-  if (log_phase_.last()) log_row(t + dt_);
+  if (log_phase_.last()) log_row(t + dt_, ref);
   const bool estimation_settled = !estimation_ || estimation_->settled();
   return monitor_.mission_over(xn.p, t + dt_, estimation_settled) ? ExitStatus::kSuccess : ExitStatus::kFlying;
 }
 
 template <class S>
-void ClosedLoop<S>::control_cycle(const state::RigidBodyState& x_measured) {
+void ClosedLoop<S>::control_cycle(const state::RigidBodyState& x_measured, const state::FlatReference& ref) {
   // The clock is read on one cycle in 16: enough for the mean, cheap for the loop.
   const bool timed = (stats_.control_cycles() & 15) == 0;
   const auto c0 = timed ? Clock::now() : Clock::time_point{};
-  const control::ControllerOutputT<S>& out = controller_update(x_measured);
+  const control::ControllerOutputT<S>& out = controller_update(x_measured, ref);
   if (sc_.ideal_actuators) {
     cmd_.achieved = out.wrench;
   } else {
-    cmd_ = alloc_.allocate(out.wrench);
+    alloc_.allocate(out.wrench, cmd_);
     ctrl_.set_achieved_thrust(cmd_.achieved.u_T_N);  // e_p'' with the thrust the rotors give
   }
   if (timed) stats_.add_control_time(std::chrono::duration<double>(Clock::now() - c0).count());
@@ -232,45 +236,36 @@ void ClosedLoop<S>::control_cycle(const state::RigidBodyState& x_measured) {
 }
 
 template <class S>
-const control::ControllerOutputT<S>& ClosedLoop<S>::controller_update(const state::RigidBodyState& x_measured) {
+const control::ControllerOutputT<S>& ClosedLoop<S>::controller_update(const state::RigidBodyState& x_measured,
+                                                                      const state::FlatReference& ref) {
   const bool outer = outer_phase_.first();
   if constexpr (kDouble) {
-    return outer ? ctrl_.update(x_measured, ref_) : ctrl_.update_inner(x_measured);
+    return outer ? ctrl_.update(x_measured, ref) : ctrl_.update_inner(x_measured);
   } else {
     x_onboard_ = x_measured.template cast<S>();
     if (!outer) return ctrl_.update_inner(x_onboard_);
-    ref_onboard_ = ref_.template cast<S>();
+    ref_onboard_ = ref.template cast<S>();
     return ctrl_.update(x_onboard_, ref_onboard_);
   }
 }
 
 template <class S>
-void ClosedLoop<S>::log_row(double t_next) {
+void ClosedLoop<S>::log_row(double t_next, const state::FlatReference& ref) {
   const state::RigidBodyState& x = plant_.state();
-  LogSample s;
+  LogSample& s = log_.next();
   s.t_s = t_next;
-  s.x = &x;
-  s.q = Eigen::Quaterniond(x.R);
-  s.ref = &ref_;
-  control::ControllerOutput out_double;
-  if constexpr (kDouble) s.out = &ctrl_.output();
-  else out_double = ctrl_.output().template cast<double>(), s.out = &out_double;
-  EstimatorReadout est;
-  if (estimation_) {
-    est = estimation_->readout();
-    s.estimator = &est;
-  }
+  s.x = x;
+  s.ref = ref;
+  if constexpr (kDouble) s.out = ctrl_.output();
+  else s.out = ctrl_.output().template cast<double>();
+  if (estimation_) s.estimator = estimation_->readout();
   if (sc_.mission.kind != scenario::MissionKind::kWaypoints) {
-    s.force = &mission_.force_at(x.p, monitor_.current_goal());
+    s.force = mission_.force_at(x.p, monitor_.current_goal());
     const double clearance_m = monitor_.clearance_m(x.p);
     s.clearance_m = std::isfinite(clearance_m) ? clearance_m : -1.0;
   }
-  QuadrotorSim::AeroReadout aero;
-  if (plant_.aerodynamics_enabled()) {
-    aero = plant_.aerodynamics();
-    s.aero = &aero;
-  }
-  log_.write(s);
+  if (plant_.aerodynamics_enabled()) s.aero = plant_.aerodynamics();
+  log_.commit();
 }
 
 template <class S>

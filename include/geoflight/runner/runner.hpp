@@ -67,6 +67,9 @@ struct RunOptions {
   /// It may throw to abandon the flight (an interrupt): run() then throws that exception and
   /// returns nothing.
   std::function<void(double fraction)> progress;
+  /// Format log.csv on a second thread while the loop flies (on a machine with more than one
+  /// core): the same text, without the loop waiting for it. Off, the loop formats each row.
+  bool log_thread = true;
 };
 
 /// A voxel of the online map that became occupied, or stopped being occupied, at t_s (the
