@@ -133,7 +133,6 @@ void stream_copy(const LogSample& src, LogSample& dst) noexcept {
   const auto* from = reinterpret_cast<const __m128i*>(&src);
   auto* to = reinterpret_cast<__m128i*>(&dst);
   for (std::size_t i = 0; i < sizeof(LogSample) / 16; ++i) _mm_stream_si128(to + i, _mm_load_si128(from + i));
-  _mm_sfence();  // the record before the release store that publishes it
 #else
   dst = src;
 #endif
@@ -178,13 +177,23 @@ void FlightLog::commit() {
   }
   // A full ring: the formatting has fallen behind (a log at every step). Wake it and wait.
   if (committed_ - formatted_seen_ >= kRing) {
+    publish();
     while (committed_ - (formatted_seen_ = formatted_.load(std::memory_order_acquire)) >= kRing) {
       wake_.notify_one();
       std::this_thread::yield();
     }
   }
   stream_copy(staging_, ring_[committed_ % kRing]);
-  published_.store(++committed_, std::memory_order_release);
+  // Published 16 at a time: the fence that orders the streamed records before the release
+  // store waits for them to reach memory, a few hundred ns each time.
+  if (++committed_ % kPublishEvery == 0) publish();
+}
+
+void FlightLog::publish() noexcept {
+#if defined(__SSE2__)
+  _mm_sfence();  // the streamed records before the release store that publishes them
+#endif
+  published_.store(committed_, std::memory_order_release);
 }
 
 void FlightLog::finish() {
@@ -231,6 +240,7 @@ void FlightLog::work(std::size_t rows) noexcept {
 }
 
 void FlightLog::stop() noexcept {
+  publish();
   {
     std::lock_guard<std::mutex> lock(mutex_);  // so that the thread cannot miss the wake-up
     done_.store(true, std::memory_order_release);

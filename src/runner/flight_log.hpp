@@ -68,9 +68,11 @@ class FlightLog {
   /// Records (225 KiB): 2.5 s of a 100 Hz log, 0.75 ms of free_flight's wall time, more than the
   /// thread takes to start and map the text's pages (0.3 ms), so that the loop need not wait for it.
   static constexpr std::size_t kRing = 256;
+  static constexpr std::size_t kPublishEvery = 16;  ///< records; a divisor of kRing
 
   void format(LogSample& s);
   void work(std::size_t rows) noexcept;
+  void publish() noexcept;
   void stop() noexcept;
 
   io::CsvLog& csv_;
