@@ -129,13 +129,8 @@ class AllocatorT {
     // Inf in the demand makes every w2 NaN or infinite (Inf * 0 is NaN): such demands fail here.
     const RotorVector room = headroom(w2, w2_ok_lo_, w2_ok_hi_);
     if (all_nonnegative(room)) {
-      // Exact, nothing lost: the common case, with no forward map.
-      out.speed_radps = w2.cwiseMax(w2_min_).cwiseMin(w2_max_).cwiseSqrt();
-      out.achieved = demand;
-      out.unallocated = Wrench{};
-      out.saturated_rotors = 0;
-      out.thrust_limited = out.roll_pitch_limited = out.yaw_limited = out.demand_nonfinite = false;
-      if (!all_above(room, at_limit_)) mark_saturated(room, out);
+      out.demand_nonfinite = false;
+      set_exact(w2, room, demand, out);  // the common case, with no forward map
       return;
     }
     allocate_limited(demand, out);
@@ -159,7 +154,6 @@ class AllocatorT {
     // The demand as four scalars in registers: a vector of them on the stack, read back as
     // packets, stalls on the store buffer (a tenth of this function's time).
     S u_T = demand.u_T_N, tau_x = demand.tau_Nm.x(), tau_y = demand.tau_Nm.y(), tau_z = demand.tau_Nm.z();
-    out.unallocated = Wrench{};
     out.demand_nonfinite = false;
     if (!std::isfinite(((u_T + tau_x) + (tau_y + tau_z)))) {  // (or an overflowing sum)
       Vector4 u_tau(u_T, tau_x, tau_y, tau_z);
@@ -168,10 +162,7 @@ class AllocatorT {
       const RotorVector w2 = inverse_ * u_tau;
       const RotorVector room = headroom(w2, w2_ok_lo_, w2_ok_hi_);
       if (all_nonnegative(room)) {  // feasible once the non-finite part is dropped
-        out.speed_radps = w2.cwiseMax(w2_min_).cwiseMin(w2_max_).cwiseSqrt();
-        out.achieved = Wrench{u_T, Eigen::Matrix<S, 3, 1>(tau_x, tau_y, tau_z)};
-        out.thrust_limited = out.roll_pitch_limited = out.yaw_limited = false;
-        mark_saturated(room, out);
+        set_exact(w2, room, Wrench{u_T, Eigen::Matrix<S, 3, 1>(tau_x, tau_y, tau_z)}, out);
         return;
       }
     }
@@ -199,6 +190,16 @@ class AllocatorT {
     out.achieved = wrench_from_speeds(out.speed_radps);
     out.unallocated.u_T_N = u_T - out.achieved.u_T_N;
     out.unallocated.tau_Nm = Eigen::Matrix<S, 3, 1>(tau_x, tau_y, tau_z) - out.achieved.tau_Nm;
+  }
+
+  /// A feasible demand d with inverse map w2 (headroom `room`): met exactly, nothing lost.
+  void set_exact(const RotorVector& w2, const RotorVector& room, const Wrench& d, Result& out) const noexcept {
+    out.speed_radps = w2.cwiseMax(w2_min_).cwiseMin(w2_max_).cwiseSqrt();
+    out.achieved = d;
+    out.unallocated = Wrench{};
+    out.saturated_rotors = 0;
+    out.thrust_limited = out.roll_pitch_limited = out.yaw_limited = false;
+    if (!all_above(room, at_limit_)) mark_saturated(room, out);
   }
 
   /// Rotor i is at a limit when its headroom inside the feasible range is at most at_limit_.
