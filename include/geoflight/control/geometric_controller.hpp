@@ -273,6 +273,15 @@ class GeometricControllerT {
       return;  // keep the last F_d and R_d
     }
     const Reference& ref = checked_reference(x, ref_in);
+    // The heading's cosine and sine first: the call to sincos clobbers every vector register,
+    // and here nothing is live yet; after the thrust vector it spilled and reloaded F_d and
+    // its derivatives (6 ns of a flight ring step, same results). Skipped when the heading
+    // reference holds, as it mostly does.
+    if (ref.yaw != psi_) {
+      psi_ = ref.yaw;
+      heading_.cos_psi = std::cos(psi_);
+      heading_.sin_psi = std::sin(psi_);
+    }
 
     Vector3 e_p = x.p - ref.p;
     Vector3 e_v = x.v - ref.v;
@@ -369,11 +378,6 @@ class GeometricControllerT {
     last_.F_d = F;
 
     // R_d (eq. 8) with its feed-forward rates; the previous R_d's heading is the fallback.
-    if (ref.yaw != psi_) {  // the heading reference rarely moves: skip cos and sin when it holds
-      psi_ = ref.yaw;
-      heading_.cos_psi = std::cos(psi_);
-      heading_.sin_psi = std::sin(psi_);
-    }
     heading_.rate_radps = ref.yaw_rate;
     heading_.acc_radps2 = ref.yaw_acc;
     DesiredAttitudeT<S> att = desired_attitude<S>(F, dF, ddF, heading_, Vector3(last_.R_d.col(0)));
