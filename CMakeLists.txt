@@ -40,6 +40,17 @@ target_include_directories(geoflight_core INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(geoflight_core INTERFACE Eigen3::Eigen)
 target_compile_features(geoflight_core INTERFACE cxx_std_17)
+# An optional build for newer CPUs, for example GEOFLIGHT_ARCH=x86-64-v3 (AVX2, FMA, BMI2):
+# -march=<it> on geoflight::core's interface, so that it is exported with the package and
+# every consumer compiles the headers for the same instruction set. It must be: Eigen aligns
+# fixed-size members to 32 bytes with AVX and to 16 without (EIGEN_MAX_STATIC_ALIGN_BYTES), so
+# a world library and a consumer compiled apart would disagree on the layout of every struct
+# that holds one. Empty (the default): portable x86-64. FMA contraction changes results in
+# the last bits, not the behaviour.
+set(GEOFLIGHT_ARCH "" CACHE STRING "-march for geoflight and its consumers (empty: the compiler's default)")
+if(GEOFLIGHT_ARCH)
+  target_compile_options(geoflight_core INTERFACE -march=${GEOFLIGHT_ARCH})
+endif()
 
 # ---- geoflight::world: geometry, sensors, map, scenarios, runner -------------------------
 find_package(fcl 0.7 REQUIRED)

@@ -1,7 +1,8 @@
 // Timing of the flight loop's step calls on one core: controller (outer + inner +
-// allocation) on one fixed state and on a ring of varied ones (in double and in float), one
-// RK4 plant step (also with every aerodynamic model on), one full 1 kHz closed-loop step, and the latency distributions of 1e6 ring
-// controller steps and of 1e6 loop steps (p50, p99, p99.9, max in ns).
+// allocation) on one fixed state, on a ring of states recorded from a demanding flight (in
+// double and in float) and on a ring at the vehicle's limits, one RK4 plant step (also with
+// every aerodynamic model on), one full 1 kHz closed-loop step, and the latency distributions
+// of 1e6 ring controller steps and of 1e6 loop steps (p50, p99, p99.9, max in ns).
 
 #include <benchmark/benchmark.h>
 
@@ -42,21 +43,59 @@ struct Fixture {
   }
 };
 
-// A ring of states and references that differ in every field the controller reads: position
-// and velocity errors of metres and m/s, tilts up to 35 degrees at any heading, body rates,
-// and references with acceleration, jerk, snap, yaw rate and yaw acceleration. Stepping
-// through it, nothing the controller caches (the heading's sin/cos, the last R_d) is reused
-// from one cycle to the next, as in flight. 1024 cases (320 KiB) stay in L2.
+// Rings of states and references that differ in every field the controller reads from one
+// cycle to the next: stepping through them, nothing the controller caches (the heading's
+// sin/cos, the last R_d) is reused, as in flight. 1024 cases (320 KiB) stay in L2.
 struct RingCase {
   state::RigidBodyState x;
   state::FlatReference ref;
 };
+constexpr std::size_t kRingSize = 1024;
 
-std::vector<RingCase> controller_ring() {
+// What a demanding flight feeds the controller: the states and references of a closed-loop
+// flight through 41 random waypoints 2.5 s apart (10 m legs, the heading turning up to 135
+// degrees a leg), recorded every 71 ms, so that consecutive cases are far apart in time.
+// Up to 9.3 m/s, 41 degrees of tilt, 1.8 rad/s of yaw rate, 2 rad/s of body rate; 15 % of
+// its cases saturate the rotors (the counter `saturated_pct`), against 0-3 % in the shipped
+// scenarios.
+std::vector<RingCase> flight_ring() {
+  std::mt19937_64 rng(20261218);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> t, yaw;
+  std::vector<Eigen::Vector3d> p;
+  for (int k = 0; k <= 40; ++k) {
+    t.push_back(2.5 * k);
+    p.push_back(k == 0 ? Eigen::Vector3d(0.0, 0.0, -3.0) : Eigen::Vector3d(10.0 * u(rng), 10.0 * u(rng), -3.0 + 2.0 * u(rng)));
+    yaw.push_back(k == 0 ? 0.0 : 0.75 * math::kPi * u(rng));
+  }
+  const trajectory::MinJerkTrajectory traj(t, p, yaw);
+  Fixture f;
+  state::RigidBodyState x0;
+  x0.p = p[0];
+  x0.rotor_speed_radps.setConstant(660.0);
+  f.plant.reset(x0);
+  std::vector<RingCase> ring;
+  for (long k = 0; ring.size() < kRingSize; ++k) {
+    const state::FlatReference ref = traj.evaluate(1e-3 * static_cast<double>(k));
+    if (k % 71 == 0) ring.push_back({f.plant.state(), ref});
+    const control::ControllerOutput& out = f.ctrl.update(f.plant.state(), ref);
+    const model::AllocationResult r = f.alloc.allocate(out.wrench);
+    f.ctrl.set_achieved_thrust(r.achieved.u_T_N);
+    f.plant.step(r.speed_radps);
+  }
+  return ring;
+}
+
+// The vehicle at its limits: position and velocity errors of metres and m/s, tilts up to 35
+// degrees at any heading whatever the reference's, body rates, and references with
+// acceleration, jerk, snap, yaw rate and yaw acceleration. Nearly every case asks for more
+// torque than the rotors have, so the tilt and thrust guards and the allocator's limited
+// path run in 99 % of its cycles.
+std::vector<RingCase> saturated_ring() {
   std::mt19937_64 rng(20261217);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const auto vec = [&](double scale) { return Eigen::Vector3d(scale * u(rng), scale * u(rng), scale * u(rng)); };
-  std::vector<RingCase> ring(1024);
+  std::vector<RingCase> ring(kRingSize);
   for (RingCase& c : ring) {
     c.ref.p = vec(20.0);
     c.ref.v = vec(3.0);
@@ -75,13 +114,13 @@ std::vector<RingCase> controller_ring() {
   }
   return ring;
 }
-}  // namespace
 
-// The controller step on the ring above: what a flight pays per cycle.
-static void BM_ControllerStepRing(benchmark::State& state) {
+// The controller and allocation step on a ring: what a flight pays per cycle. The counter
+// saturated_pct is the share of the ring's cases whose allocation saturated.
+void ring_steps(benchmark::State& state, const std::vector<RingCase>& ring) {
   Fixture f;
-  const std::vector<RingCase> ring = controller_ring();
-  std::size_t i = 0;
+  std::size_t i = 0, saturated = 0;
+  for (const RingCase& c : ring) saturated += f.alloc.allocate(f.ctrl.update(c.x, c.ref).wrench).saturated();
   for (auto _ : state) {
     const RingCase& c = ring[i];
     i = (i + 1) & (ring.size() - 1);
@@ -89,18 +128,25 @@ static void BM_ControllerStepRing(benchmark::State& state) {
     const model::AllocationResult r = f.alloc.allocate(out.wrench);
     benchmark::DoNotOptimize(r);
   }
+  state.counters["saturated_pct"] = 100.0 * static_cast<double>(saturated) / static_cast<double>(ring.size());
 }
+}  // namespace
+
+static void BM_ControllerStepRing(benchmark::State& state) { ring_steps(state, flight_ring()); }
 BENCHMARK(BM_ControllerStepRing);
 
-// The same ring through the single-precision controller and allocator (the ring converted to
-// float once, outside the timing), as a float flight computer runs them.
+static void BM_ControllerStepRingSaturated(benchmark::State& state) { ring_steps(state, saturated_ring()); }
+BENCHMARK(BM_ControllerStepRingSaturated);
+
+// The flight ring through the single-precision controller and allocator (the ring converted
+// to float once, outside the timing), as a float flight computer runs them.
 static void BM_ControllerStepRingFloat(benchmark::State& state) {
   const model::QuadrotorParams v = model::ardrone();
   control::GeometricControllerF ctrl(v, control::ControllerParams{});
   const model::AllocatorF alloc(v);
   std::vector<state::RigidBodyStateF> xs;
   std::vector<state::FlatReferenceF> refs;
-  for (const RingCase& c : controller_ring()) {
+  for (const RingCase& c : flight_ring()) {
     xs.push_back(c.x.cast<float>());
     refs.push_back(c.ref.cast<float>());
   }
@@ -116,10 +162,9 @@ BENCHMARK(BM_ControllerStepRingFloat);
 
 // Each of 1e6 ring steps timed alone with steady_clock. clock_ns is the median of an empty
 // timed interval, the clock's own share of every sample (not subtracted).
-static void BM_ControllerStepRingLatency(benchmark::State& state) {
+static void ring_latency(benchmark::State& state, const std::vector<RingCase>& ring) {
   for (auto _ : state) {
     Fixture f;
-    const std::vector<RingCase> ring = controller_ring();
     constexpr int n = 1000000;
     std::vector<double> ns(n), empty(100000);
     for (double& e : empty) {
@@ -143,7 +188,12 @@ static void BM_ControllerStepRingLatency(benchmark::State& state) {
     state.counters["clock_ns"] = empty[empty.size() / 2];
   }
 }
+
+static void BM_ControllerStepRingLatency(benchmark::State& state) { ring_latency(state, flight_ring()); }
 BENCHMARK(BM_ControllerStepRingLatency)->Iterations(1)->Repetitions(1)->Unit(benchmark::kMillisecond);
+
+static void BM_ControllerStepRingSaturatedLatency(benchmark::State& state) { ring_latency(state, saturated_ring()); }
+BENCHMARK(BM_ControllerStepRingSaturatedLatency)->Iterations(1)->Repetitions(1)->Unit(benchmark::kMillisecond);
 
 // The step on one fixed state (a flight at 3 s): kept for comparison with earlier
 // measurements; the cached heading makes it flattering (issue 17).
