@@ -1504,7 +1504,7 @@ class Scenario:
         ...
     def __repr__(self) -> str:
         ...
-    def run(self, duration_s: float | None = None, progress: typing.Any = None) -> FlightResult:
+    def run(self, duration_s: float | None = None, progress: typing.Any = None, log_thread: bool = True) -> FlightResult:
         """
         flies the scenario (see geoflight.run)
         """
@@ -1953,9 +1953,9 @@ def repulsive_potential(eta_m: float, params: RepulsiveParams = ...) -> float:
     """
     U_r_i, eq. (19), at clearance eta_m (m); zero beyond eta_0, +inf at eta <= 0 (not clamped)
     """
-def run(scenario: Scenario, duration_s: float | None = None, progress: typing.Any = None) -> FlightResult:
+def run(scenario: Scenario, duration_s: float | None = None, progress: typing.Any = None, log_thread: bool = True) -> FlightResult:
     """
-    Flies a scenario and returns its FlightResult. The GIL is released while it flies (threads run flights in parallel). progress: None, True (a bar on sys.stderr) or a callable taking the fraction done. Ctrl-C abandons the flight with KeyboardInterrupt.
+    Flies a scenario and returns its FlightResult. The GIL is released while it flies (threads run flights in parallel). progress: None, True (a bar on sys.stderr) or a callable taking the fraction done. Ctrl-C abandons the flight with KeyboardInterrupt. log_thread: format log.csv on a second thread (the same text); pass False when other flights keep every core busy, where the extra thread only competes with them.
     """
 @typing.overload
 def total_force(q: numpy.ndarray[numpy.float64[3, 1]], q_goal: numpy.ndarray[numpy.float64[3, 1]], params: ApfParams, obstacles: list[ObstacleInfluence] = []) -> ApfForce:

@@ -205,7 +205,11 @@ def fly_one(scenario, overrides, keep):
 
     try:
         sc = geoflight.load_scenario(scenario, overrides)
-        flight = sc.run()
+        # The campaign keeps every core busy with flights: a log thread per flight would only
+        # compete with them (two C++ flights on two cores ran 17-20 % slower with it; here,
+        # where loading and recording take a share, 60 gazebo_offline flights on 2 workers
+        # took 2.17 s with it and 2.08 s without, medians of three).
+        flight = sc.run(log_thread=False)
     except Exception as e:  # a flight that cannot be set up is a result too, not a lost task
         return {"error": f"{type(e).__name__}: {e}", "summary": {}}
     out = {"summary": flight.summary}

@@ -153,10 +153,11 @@ std::function<void(double)> progress_callback(py::object report) {
   };
 }
 
-std::unique_ptr<Flight> fly(const Scenario& sc, std::optional<double> duration_s, py::object progress) {
+std::unique_ptr<Flight> fly(const Scenario& sc, std::optional<double> duration_s, py::object progress, bool log_thread) {
   sim::RunOptions opts;
   opts.duration_s = duration_s.value_or(-1.0);
   opts.progress = progress_callback(std::move(progress));
+  opts.log_thread = log_thread;
   try {
     py::gil_scoped_release nogil;
     return std::make_unique<Flight>(sim::run(sc, opts));
@@ -362,7 +363,7 @@ void bind_world(py::module_& m) {
       .def("__copy__", [](const Scenario& s) { return Scenario(s); })
       .def("__deepcopy__", [](const Scenario& s, py::dict) { return Scenario(s); }, py::arg("memo"))
       .def("run", &fly, py::arg("duration_s") = py::none(), py::arg("progress") = py::none(),
-           "flies the scenario (see geoflight.run)")
+           py::arg("log_thread") = true, "flies the scenario (see geoflight.run)")
       .def("__repr__", [](const Scenario& s) {
         return "Scenario('" + s.name + "', " + scenario::name_of(s.mission.kind) + ", " + std::to_string(s.duration_s) + " s)";
       });
@@ -386,9 +387,12 @@ void bind_world(py::module_& m) {
       py::arg("text"), py::arg("label") = "<string>", py::arg("overrides") = py::none(),
       "Reads scenario text; `label` stands for the file name in messages.");
   m.def("run", &fly, py::arg("scenario"), py::arg("duration_s") = py::none(), py::arg("progress") = py::none(),
+        py::arg("log_thread") = true,
         "Flies a scenario and returns its FlightResult. The GIL is released while it flies (threads "
         "run flights in parallel). progress: None, True (a bar on sys.stderr) or a callable taking "
-        "the fraction done. Ctrl-C abandons the flight with KeyboardInterrupt.");
+        "the fraction done. Ctrl-C abandons the flight with KeyboardInterrupt. log_thread: format "
+        "log.csv on a second thread (the same text); pass False when other flights keep every core "
+        "busy, where the extra thread only competes with them.");
   m.def("data_directory", &scenario::data_directory, "where bare scenario names are looked up");
   m.def("accepted_keys", &scenario::accepted_keys, "every scenario key path read so far in this process");
 }

@@ -275,6 +275,14 @@ def test_flights_in_threads_give_the_sequential_results():
     print(f"4 flights: sequential {t_sequential:.3f} s, 4 threads {t_parallel:.3f} s")
 
 
+def test_the_log_formatted_in_the_loop_is_the_log_of_the_log_thread():
+    # log_thread=False (what the campaigns use) formats each row in the loop: the same text.
+    sc = geoflight.load_scenario("gazebo_offline.yaml", {"simulator.duration_s": 4})
+    threaded, in_loop = sc.run(), geoflight.run(sc, log_thread=False)
+    assert in_loop.log_csv == threaded.log_csv and threaded.log_csv.count("\n") > 100
+    assert without_timing(in_loop.summary) == without_timing(threaded.summary)
+
+
 def test_four_threads_load_and_fly_the_same_scenario_alike():
     results = [None] * 4
 
