@@ -206,9 +206,7 @@ def fly_one(scenario, overrides, keep):
     try:
         sc = geoflight.load_scenario(scenario, overrides)
         # The campaign keeps every core busy with flights: a log thread per flight would only
-        # compete with them (two C++ flights on two cores ran 17-20 % slower with it; here,
-        # where loading and recording take a share, 60 gazebo_offline flights on 2 workers
-        # took 2.17 s with it and 2.08 s without, medians of three).
+        # compete with them for the cores (docs/python.md).
         flight = sc.run(log_thread=False)
     except Exception as e:  # a flight that cannot be set up is a result too, not a lost task
         return {"error": f"{type(e).__name__}: {e}", "summary": {}}

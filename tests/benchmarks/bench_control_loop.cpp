@@ -58,7 +58,7 @@ constexpr std::size_t kRingSize = 1024;
 // Up to 9.3 m/s, 41 degrees of tilt, 1.8 rad/s of yaw rate, 2 rad/s of body rate; 15 % of
 // its cases saturate the rotors (the counter `saturated_pct`), against 0-3 % in the shipped
 // scenarios.
-std::vector<RingCase> flight_ring() {
+std::vector<RingCase> fly_flight_ring() {
   std::mt19937_64 rng(20261218);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<double> t, yaw;
@@ -83,6 +83,13 @@ std::vector<RingCase> flight_ring() {
     f.ctrl.set_achieved_thrust(r.achieved.u_T_N);
     f.plant.step(r.speed_radps);
   }
+  return ring;
+}
+
+// Flown once per process (82 000 steps): the three benchmarks that step through it, each
+// called several times by the library, share it.
+const std::vector<RingCase>& flight_ring() {
+  static const std::vector<RingCase> ring = fly_flight_ring();
   return ring;
 }
 

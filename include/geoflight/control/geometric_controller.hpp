@@ -275,7 +275,7 @@ class GeometricControllerT {
     const Reference& ref = checked_reference(x, ref_in);
     // The heading's cosine and sine first: the call to sincos clobbers every vector register,
     // and here nothing is live yet; after the thrust vector it spilled and reloaded F_d and
-    // its derivatives (6 ns of a flight ring step, same results). Skipped when the heading
+    // its derivatives (7 ns of a flight ring step, same results). Skipped when the heading
     // reference holds, as it mostly does.
     if (ref.yaw != psi_) {
       psi_ = ref.yaw;
